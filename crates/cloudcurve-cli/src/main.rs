@@ -1,0 +1,2 @@
+//! The `cloudcurve` command.
+fn main() {}

@@ -1,0 +1,71 @@
+//! The library's error type.
+
+use crate::point::Real;
+
+/// Everything that can go wrong in the library, as a matchable enum (ripgrep/geo style).
+///
+/// Every variant names what was wrong: the point, the parameter, the file and line.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// A coordinate is NaN or infinite.
+    #[error("point {index} has a non-finite coordinate on axis {axis}: {value}")]
+    NonFinite {
+        /// 0-based index of the point.
+        index: usize,
+        /// 0-based axis.
+        axis: usize,
+        /// The offending value.
+        value: Real,
+    },
+    /// Fewer points than the stage needs.
+    #[error("{stage} needs at least {needed} points, got {got}")]
+    TooFewPoints {
+        /// The stage that refused.
+        stage: &'static str,
+        /// How many it needs.
+        needed: usize,
+        /// How many it got.
+        got: usize,
+    },
+    /// A parameter is out of its range.
+    #[error("parameter {name} = {value} is invalid: {reason}")]
+    InvalidParameter {
+        /// Parameter name as the command line spells it (e.g. `rho0`).
+        name: &'static str,
+        /// The value given, printed.
+        value: String,
+        /// What the valid range is.
+        reason: String,
+    },
+    /// All points coincide (or the cloud has no extent for another reason).
+    #[error("the cloud has no extent: all {points} points coincide")]
+    Degenerate {
+        /// Number of points.
+        points: usize,
+    },
+    /// The cloud does not look like a single curve.
+    #[error("the cloud is not curve-like: {reason}")]
+    NotCurveLike {
+        /// Why the diagnostic decided so.
+        reason: String,
+    },
+    /// The B-spline fit failed.
+    #[error("curve fit failed: {0}")]
+    Fit(String),
+    /// Reading an input file failed.
+    #[cfg(feature = "io")]
+    #[error(transparent)]
+    Read(#[from] crate::io::ReadError),
+    /// Writing an output file failed.
+    #[error("cannot write {path}: {source}")]
+    Write {
+        /// The output path.
+        path: String,
+        /// The underlying error.
+        source: std::io::Error,
+    },
+}
+
+/// `Result` with the library's [`Error`].
+pub type Result<T, E = Error> = std::result::Result<T, E>;
