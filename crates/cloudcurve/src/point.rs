@@ -197,6 +197,13 @@ mod tests {
     #[test]
     fn validate_finite_names_point_and_axis() {
         let e = validate_finite(&[[0.0, 1.0], [2.0, f64::NAN]]).unwrap_err();
-        assert!(matches!(e, Error::NonFinite { index: 1, axis: 1, .. }));
+        assert!(matches!(
+            e,
+            Error::NonFinite {
+                index: 1,
+                axis: 1,
+                ..
+            }
+        ));
     }
 }

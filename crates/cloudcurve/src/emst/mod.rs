@@ -84,3 +84,45 @@ impl Emst {
         self.edges.iter().map(|e| e.length).sum()
     }
 }
+
+impl Emst {
+    /// Temporary O(n²) Prim (replaced by the exact fast constructions).
+    pub fn new<const D: usize>(points: &[crate::point::Point<D>]) -> Emst {
+        let n = points.len();
+        let mut best = vec![Real::INFINITY; n];
+        let mut from = vec![0u32; n];
+        let mut done = vec![false; n];
+        let mut edges = Vec::new();
+        if n == 0 {
+            return Emst::from_edges(0, edges);
+        }
+        let mut cur = 0;
+        done[0] = true;
+        for _ in 1..n {
+            let mut next = usize::MAX;
+            let mut nd = Real::INFINITY;
+            for j in 0..n {
+                if done[j] {
+                    continue;
+                }
+                let d = crate::point::dist(&points[cur], &points[j]);
+                if d < best[j] {
+                    best[j] = d;
+                    from[j] = cur as u32;
+                }
+                if best[j] < nd {
+                    nd = best[j];
+                    next = j;
+                }
+            }
+            done[next] = true;
+            edges.push(Edge {
+                a: from[next],
+                b: next as u32,
+                length: nd,
+            });
+            cur = next;
+        }
+        Emst::from_edges(n, edges)
+    }
+}

@@ -1,1 +1,14 @@
-//! (in progress)
+//! Moving least-squares thinning (paper §2–§4): EMST-guided neighbourhoods, adaptive radius
+//! by correlation and iterated refinement.
+
+pub mod adaptive_radius;
+pub mod collect;
+pub mod regression;
+pub mod thinning;
+pub mod weights;
+
+pub use adaptive_radius::{collect_adaptive, RadiusOutcome, RadiusSearch};
+pub use collect::{Collector, Connectivity, Neighbourhood};
+pub use regression::{mls_step, Step};
+pub use thinning::{thin, PassReport, ThinParams, Thinning};
+pub use weights::Weight;

@@ -1,0 +1,242 @@
+//! Neighbourhood size by correlation (paper §3, Algorithm 2 `Collect2`, Figs. 6–8).
+
+use super::collect::{Collector, Connectivity};
+use crate::point::{sub, Point, Real};
+
+/// Settings of the radius search for one point.
+#[derive(Debug, Clone, Copy)]
+pub struct RadiusSearch {
+    /// Initial radius `H₀`.
+    pub h0: Real,
+    /// Increment `ε_h`.
+    pub eps_h: Real,
+    /// Correlation threshold `ρ₀ ∈ (0, 1)`.
+    pub rho0: Real,
+    /// Largest radius tried (the cap that makes every point terminate).
+    pub h_max: Real,
+    /// Fewest neighbours before the correlation is trusted (ρ of two points is always 1).
+    pub min_neighbours: usize,
+    /// Stop growing once the neighbourhood holds this many points.
+    pub max_neighbours: usize,
+    /// `false` = fixed `H = H₀` (the paper's Fig. 8(b)).
+    pub adaptive: bool,
+}
+
+/// What the radius search settled on for one point.
+#[derive(Debug, Clone, Copy)]
+pub struct RadiusOutcome {
+    /// The radius used.
+    pub h: Real,
+    /// The correlation of the final neighbourhood.
+    pub rho: Real,
+    /// Whether the search stopped at a cap (`h_max` or `max_neighbours`) before `ρ ≥ ρ₀`.
+    pub capped: bool,
+}
+
+/// Correlation of a 2D-like point set after rotating its principal axis to 45°:
+/// `ρ = (λ₁ − λ₂)/(λ₁ + λ₂)` for the two largest covariance eigenvalues (DESIGN §1.4). In
+/// `D ≥ 3` this is the correlation of the set projected onto its regression plane (§4 step 4).
+pub fn correlation_from_eigenvalues(l1: Real, l2: Real) -> Real {
+    let s = l1 + l2;
+    if s > 0.0 {
+        ((l1 - l2) / s).clamp(0.0, 1.0)
+    } else {
+        0.0
+    }
+}
+
+/// Running unweighted moments of the collected set, relative to `P*`.
+struct Moments<const D: usize> {
+    n: usize,
+    sum: [Real; D],
+    sq: [[Real; D]; D],
+}
+
+impl<const D: usize> Moments<D> {
+    fn add(&mut self, v: &Point<D>) {
+        self.n += 1;
+        for a in 0..D {
+            self.sum[a] += v[a];
+            for b in a..D {
+                self.sq[a][b] += v[a] * v[b];
+            }
+        }
+    }
+
+    fn correlation(&self) -> Real {
+        let n = self.n as Real;
+        let mut cov = [[0.0; D]; D];
+        for a in 0..D {
+            for b in a..D {
+                cov[a][b] = self.sq[a][b] / n - self.sum[a] * self.sum[b] / (n * n);
+                cov[b][a] = cov[a][b];
+            }
+        }
+        let values = top_two_eigenvalues(&cov);
+        correlation_from_eigenvalues(values.0, values.1)
+    }
+}
+
+fn top_two_eigenvalues<const D: usize>(cov: &[[Real; D]; D]) -> (Real, Real) {
+    if D == 2 {
+        // Closed form: cheaper than a Jacobi sweep in the innermost loop.
+        let (a, b, c) = (cov[0][0], cov[0][1], cov[1][1]);
+        let m = 0.5 * (a + c);
+        let d = (0.25 * (a - c) * (a - c) + b * b).sqrt();
+        return (m + d, (m - d).max(0.0));
+    }
+    let e = crate::linalg::symmetric_eigen(cov);
+    (
+        e.values[0].max(0.0),
+        e.values.get(1).copied().unwrap_or(0.0).max(0.0),
+    )
+}
+
+/// Algorithm 2: starting from `H₀`, collect (Algorithm 1) and grow `H` by `ε_h` **while**
+/// `ρ < ρ₀`.
+///
+/// The printed loop says `until ρ < ρ₀`; the text ("expand the region until the region has a
+/// certain large ρ") and Fig. 7 say the opposite, which is what is implemented (DESIGN §1.4).
+/// The search also stops at `h_max` or once `max_neighbours` points are collected, so every
+/// point terminates; such points are reported as `capped`. The collection is incremental, so
+/// the whole search costs one walk over the final neighbourhood plus `O(D²)` per step.
+pub fn collect_adaptive<const D: usize>(
+    collector: &mut Collector,
+    points: &[Point<D>],
+    connectivity: &Connectivity<'_, D>,
+    centre: usize,
+    search: &RadiusSearch,
+) -> RadiusOutcome {
+    collector.start(centre);
+    let star = points[centre];
+    let mut moments = Moments::<D> {
+        n: 1,
+        sum: [0.0; D],
+        sq: [[0.0; D]; D],
+    };
+    let mut h = search.h0;
+    loop {
+        let first_new = collector.grow(points, connectivity, h);
+        for &(j, _) in &collector.members[first_new.max(1)..] {
+            moments.add(&sub(&points[j as usize], &star));
+        }
+        let rho = if moments.n >= 2 {
+            moments.correlation()
+        } else {
+            0.0
+        };
+        let enough = moments.n >= search.min_neighbours && rho >= search.rho0;
+        if !search.adaptive || enough {
+            return RadiusOutcome {
+                h,
+                rho,
+                capped: false,
+            };
+        }
+        if h >= search.h_max || moments.n >= search.max_neighbours {
+            return RadiusOutcome {
+                h,
+                rho,
+                capped: true,
+            };
+        }
+        h = (h + search.eps_h).min(search.h_max);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::neighbours::NeighbourIndex;
+    use crate::rng::Rng;
+
+    #[test]
+    fn correlation_of_a_line_is_one_and_of_a_disc_is_zero() {
+        assert_eq!(correlation_from_eigenvalues(1.0, 0.0), 1.0);
+        assert_eq!(correlation_from_eigenvalues(1.0, 1.0), 0.0);
+        assert_eq!(correlation_from_eigenvalues(0.0, 0.0), 0.0);
+    }
+
+    #[test]
+    fn correlation_equals_pearson_after_rotation_to_45_degrees() {
+        // The paper rotates the set so its regression line is at 45° and takes Pearson's ρ.
+        let mut rng = Rng::new(11);
+        let pts: Vec<[Real; 2]> = (0..500)
+            .map(|_| {
+                let (t, s) = (rng.range(-3.0, 3.0), rng.range(-0.5, 0.5));
+                [0.8 * t - 0.6 * s, 0.6 * t + 0.8 * s]
+            })
+            .collect();
+        let mut m = Moments::<2> {
+            n: 0,
+            sum: [0.0; 2],
+            sq: [[0.0; 2]; 2],
+        };
+        pts.iter().for_each(|p| m.add(p));
+        // rotate principal axis (0.8, 0.6) to 45°
+        let theta = 0.6f64.atan2(0.8);
+        let r = std::f64::consts::FRAC_PI_4 - theta;
+        let rot: Vec<[Real; 2]> = pts
+            .iter()
+            .map(|p| {
+                [
+                    r.cos() * p[0] - r.sin() * p[1],
+                    r.sin() * p[0] + r.cos() * p[1],
+                ]
+            })
+            .collect();
+        let n = rot.len() as Real;
+        let mx = rot.iter().map(|p| p[0]).sum::<Real>() / n;
+        let my = rot.iter().map(|p| p[1]).sum::<Real>() / n;
+        let sxy = rot.iter().map(|p| (p[0] - mx) * (p[1] - my)).sum::<Real>();
+        let sxx = rot.iter().map(|p| (p[0] - mx).powi(2)).sum::<Real>();
+        let syy = rot.iter().map(|p| (p[1] - my).powi(2)).sum::<Real>();
+        let pearson = sxy / (sxx * syy).sqrt();
+        assert!(
+            (pearson - m.correlation()).abs() < 0.02,
+            "{pearson} vs {}",
+            m.correlation()
+        );
+    }
+
+    #[test]
+    fn radius_grows_with_thickness_and_stops_at_the_cap() {
+        let mut rng = Rng::new(5);
+        for (half, want_min) in [(0.1, 0.2), (0.4, 0.8)] {
+            let pts: Vec<[Real; 2]> = (0..4000)
+                .map(|_| [rng.range(-10.0, 10.0), rng.range(-half, half)])
+                .collect();
+            let index = NeighbourIndex::new(&pts).unwrap();
+            let conn = Connectivity::Ball(&index);
+            let mut c = Collector::new(pts.len());
+            let search = RadiusSearch {
+                h0: 0.05,
+                eps_h: 0.05,
+                rho0: 0.7,
+                h_max: 5.0,
+                min_neighbours: 6,
+                max_neighbours: 100_000,
+                adaptive: true,
+            };
+            let centre = (0..pts.len()).find(|&i| pts[i][0].abs() < 1.0).unwrap();
+            let out = collect_adaptive(&mut c, &pts, &conn, centre, &search);
+            assert!(!out.capped && out.rho >= 0.7);
+            assert!(
+                out.h > want_min && out.h < 4.0 * want_min,
+                "half {half}: H {}",
+                out.h
+            );
+            let capped = collect_adaptive(
+                &mut c,
+                &pts,
+                &conn,
+                centre,
+                &RadiusSearch {
+                    h_max: 0.1,
+                    ..search
+                },
+            );
+            assert!(capped.capped && capped.h <= 0.1);
+        }
+    }
+}

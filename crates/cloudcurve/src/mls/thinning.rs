@@ -1,0 +1,371 @@
+//! Iterated MLS thinning of a whole cloud (paper §3, Fig. 9; DESIGN §1.5).
+
+use super::adaptive_radius::{collect_adaptive, RadiusSearch};
+use super::collect::{Collector, Connectivity, Neighbourhood};
+use super::regression::mls_step;
+use super::weights::Weight;
+use crate::emst::Emst;
+use crate::error::{Error, Result};
+use crate::neighbours::{median_kth_neighbour_distance, NeighbourIndex};
+use crate::point::{Aabb, Point, Real};
+use rayon::prelude::*;
+use serde::Serialize;
+use std::sync::Mutex;
+
+/// Parameters of the thinning; `None` fields are chosen from the cloud (DESIGN §2).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ThinParams {
+    /// Initial radius `H₀`. Default: the median distance from a point to its 10th nearest
+    /// neighbour, a neighbourhood small enough for the thinnest part of the cloud.
+    pub h0: Option<Real>,
+    /// Increment `ε_h` of Algorithm 2. Default `H₀ / 2`.
+    pub eps_h: Option<Real>,
+    /// Correlation threshold `ρ₀`. Default 0.7 (the paper's Fig. 8(c)).
+    pub rho0: Real,
+    /// Largest radius. Default 0.2 × the bounding-box diagonal (at least `2 H₀`).
+    pub h_max: Option<Real>,
+    /// `true` = Algorithm 2 (adaptive `H`); `false` = fixed `H = H₀` (Fig. 8(b)).
+    pub adaptive: bool,
+    /// EMST walk (Algorithm 1) or plain ball (Fig. 5(a)).
+    pub neighbourhood: Neighbourhood,
+    /// Weight function (eq. 2 or eq. 5).
+    pub weight: Weight,
+    /// The `ε*` tolerance: a point is moved in a pass only while its `ε*` exceeds it.
+    /// Default: 0.1 × the median `ε*` of the first pass.
+    pub tolerance: Option<Real>,
+    /// Most passes. Default 4 (the paper shows 2–3).
+    pub max_passes: usize,
+    /// Fewest neighbours before the correlation is trusted. Default 8.
+    pub min_neighbours: usize,
+    /// A neighbourhood stops growing at this size. Default 3000.
+    pub max_neighbours: usize,
+}
+
+impl Default for ThinParams {
+    fn default() -> Self {
+        ThinParams {
+            h0: None,
+            eps_h: None,
+            rho0: 0.7,
+            h_max: None,
+            adaptive: true,
+            neighbourhood: Neighbourhood::Emst,
+            weight: Weight::Cubic,
+            tolerance: None,
+            max_passes: 4,
+            min_neighbours: 8,
+            max_neighbours: 3000,
+        }
+    }
+}
+
+/// The values the thinning actually used, automatic ones included.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ResolvedThinParams {
+    /// `H₀`.
+    pub h0: Real,
+    /// `ε_h`.
+    pub eps_h: Real,
+    /// `ρ₀`.
+    pub rho0: Real,
+    /// Cap on `H`.
+    pub h_max: Real,
+    /// Adaptive or fixed `H`.
+    pub adaptive: bool,
+    /// Neighbourhood kind.
+    pub neighbourhood: Neighbourhood,
+    /// Weight function.
+    pub weight: Weight,
+    /// `ε*` tolerance.
+    pub tolerance: Real,
+    /// Pass limit.
+    pub max_passes: usize,
+    /// Fewest neighbours for a trusted correlation.
+    pub min_neighbours: usize,
+    /// Neighbourhood size cap.
+    pub max_neighbours: usize,
+}
+
+/// What one pass did.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct PassReport {
+    /// 1-based pass number.
+    pub pass: usize,
+    /// Points moved (their `ε*` exceeded the tolerance).
+    pub moved: usize,
+    /// Median `ε*` over all points before the move.
+    pub median_error: Real,
+    /// Largest `ε*`.
+    pub max_error: Real,
+    /// Median radius `H` chosen by Algorithm 2.
+    pub median_radius: Real,
+    /// Points whose radius search hit a cap before reaching `ρ₀`.
+    pub capped: usize,
+    /// Median number of neighbours used.
+    pub median_neighbours: usize,
+}
+
+/// The thinned cloud and how it was made.
+#[derive(Debug, Clone)]
+pub struct Thinning<const D: usize> {
+    /// The thin cloud, one point per input point, in input order.
+    pub points: Vec<Point<D>>,
+    /// The local regression line direction of each point in the last pass.
+    pub tangents: Vec<Point<D>>,
+    /// The radius `H` used for each point in the last pass.
+    pub radii: Vec<Real>,
+    /// Per-pass reports.
+    pub passes: Vec<PassReport>,
+    /// Parameters used.
+    pub params: ResolvedThinParams,
+    /// Median nearest-neighbour distance of the input.
+    pub spacing: Real,
+    /// Estimated mean half-thickness of the input: twice the median first-pass `ε*` (for
+    /// points uniform across a band of half-width r the mean offset is r/2).
+    pub half_thickness: Real,
+}
+
+/// One scratch collector per rayon worker, so that the per-point work allocates nothing.
+struct ScratchPool {
+    slots: Vec<Mutex<Collector>>,
+}
+
+impl ScratchPool {
+    fn new(n: usize) -> Self {
+        let threads = rayon::current_num_threads().max(1) + 1;
+        ScratchPool {
+            slots: (0..threads)
+                .map(|_| Mutex::new(Collector::new(n)))
+                .collect(),
+        }
+    }
+
+    fn with<R>(&self, f: impl FnOnce(&mut Collector) -> R) -> R {
+        let slot = rayon::current_thread_index()
+            .map(|i| 1 + i % (self.slots.len() - 1))
+            .unwrap_or(0);
+        let mut guard = self.slots[slot].lock().unwrap_or_else(|p| p.into_inner());
+        f(&mut guard)
+    }
+}
+
+fn median(mut v: Vec<Real>) -> Real {
+    if v.is_empty() {
+        return 0.0;
+    }
+    let mid = v.len() / 2;
+    v.select_nth_unstable_by(mid, |a, b| a.total_cmp(b));
+    v[mid]
+}
+
+fn invalid(name: &'static str, value: Real, reason: &str) -> Error {
+    Error::InvalidParameter {
+        name,
+        value: value.to_string(),
+        reason: reason.to_string(),
+    }
+}
+
+fn check_positive(name: &'static str, v: Option<Real>) -> Result<()> {
+    match v {
+        Some(x) if !(x > 0.0 && x.is_finite()) => {
+            Err(invalid(name, x, "must be a positive number"))
+        }
+        _ => Ok(()),
+    }
+}
+
+impl ThinParams {
+    /// Checks every given value.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] naming the first bad parameter.
+    pub fn validate(&self) -> Result<()> {
+        check_positive("h0", self.h0)?;
+        check_positive("eps-h", self.eps_h)?;
+        check_positive("h-max", self.h_max)?;
+        if !(self.rho0 > 0.0 && self.rho0 < 1.0) {
+            return Err(invalid(
+                "rho0",
+                self.rho0,
+                "must lie strictly between 0 and 1",
+            ));
+        }
+        if let Some(t) = self.tolerance {
+            if !(t >= 0.0 && t.is_finite()) {
+                return Err(invalid("tolerance", t, "must be a non-negative number"));
+            }
+        }
+        if self.max_passes == 0 {
+            return Err(invalid("passes", 0.0, "at least one pass is needed"));
+        }
+        if self.min_neighbours < 3 {
+            return Err(invalid(
+                "min-neighbours",
+                self.min_neighbours as Real,
+                "must be at least 3 (a quadratic needs three points)",
+            ));
+        }
+        if self.max_neighbours < self.min_neighbours {
+            return Err(invalid(
+                "max-neighbours",
+                self.max_neighbours as Real,
+                "must not be smaller than min-neighbours",
+            ));
+        }
+        if let (Some(h0), Some(hm)) = (self.h0, self.h_max) {
+            if hm < h0 {
+                return Err(invalid("h-max", hm, "must not be smaller than h0"));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Thins `points` by iterated moving least squares.
+///
+/// # Algorithm
+/// Each pass (Jacobi: every point is moved from the positions of the previous pass, so the
+/// result does not depend on point order): build the EMST (or kd-tree) of the current points
+/// once; for every point, in parallel, find `H` by Algorithm 2 over neighbourhoods collected by
+/// Algorithm 1 and take one MLS step ([`mls_step`]); move the points whose `ε*` exceeds the
+/// tolerance. Stop when no point moves or after `max_passes` (paper §3, Fig. 9).
+///
+/// Cost per pass: the EMST, plus for each point a walk over its final neighbourhood (at most
+/// `max_neighbours` points).
+///
+/// # Errors
+/// [`Error::InvalidParameter`] for out-of-range parameters; [`Error::TooFewPoints`] for
+/// fewer than 2 points.
+pub fn thin<const D: usize>(points: &[Point<D>], params: &ThinParams) -> Result<Thinning<D>> {
+    params.validate()?;
+    let n = points.len();
+    if n < 2 {
+        return Err(Error::TooFewPoints {
+            stage: "thinning",
+            needed: 2,
+            got: n,
+        });
+    }
+    let bbox = Aabb::of(points).expect("non-empty");
+    let diagonal = bbox.diagonal();
+    let index = NeighbourIndex::new(points)?;
+    let spacing = median_kth_neighbour_distance(&index, points, 1, 20_000);
+    let h0 = match params.h0 {
+        Some(h) => h,
+        None => {
+            let d10 = median_kth_neighbour_distance(&index, points, 10.min(n - 1), 20_000);
+            if d10 > 0.0 {
+                d10
+            } else {
+                // Heavy duplication: fall back to a share of the extent.
+                (diagonal / 100.0).max(Real::MIN_POSITIVE)
+            }
+        }
+    };
+    let h_max = params.h_max.unwrap_or((0.2 * diagonal).max(2.0 * h0));
+    let eps_h = params.eps_h.unwrap_or(0.5 * h0);
+    let mut resolved = ResolvedThinParams {
+        h0,
+        eps_h,
+        rho0: params.rho0,
+        h_max: h_max.max(h0),
+        adaptive: params.adaptive,
+        neighbourhood: params.neighbourhood,
+        weight: params.weight,
+        tolerance: params.tolerance.unwrap_or(0.0),
+        max_passes: params.max_passes,
+        min_neighbours: params.min_neighbours,
+        max_neighbours: params.max_neighbours,
+    };
+    let search = RadiusSearch {
+        h0,
+        eps_h,
+        rho0: params.rho0,
+        h_max: resolved.h_max,
+        min_neighbours: params.min_neighbours,
+        max_neighbours: params.max_neighbours,
+        adaptive: params.adaptive,
+    };
+    drop(index);
+
+    let mut current = points.to_vec();
+    let mut passes = Vec::new();
+    let mut tangents = vec![[0.0; D]; n];
+    let mut radii = vec![h0; n];
+    let mut half_thickness = 0.0;
+    let pool = ScratchPool::new(n);
+    for pass in 1..=params.max_passes {
+        let emst;
+        let kd;
+        let connectivity = match params.neighbourhood {
+            Neighbourhood::Emst => {
+                emst = Emst::new(&current);
+                Connectivity::Emst(&emst)
+            }
+            Neighbourhood::Ball => {
+                kd = NeighbourIndex::new(&current)?;
+                Connectivity::Ball(&kd)
+            }
+        };
+        let cur = &current;
+        let steps: Vec<_> = (0..n)
+            .into_par_iter()
+            .map(|i| {
+                pool.with(|c| {
+                    let out = collect_adaptive(c, cur, &connectivity, i, &search);
+                    let step = mls_step(cur, &c.members, out.h, params.weight);
+                    (step, out, c.members.len())
+                })
+            })
+            .collect();
+        let errors: Vec<Real> = steps
+            .iter()
+            .map(|s| s.0.map(|st| st.error).unwrap_or(0.0))
+            .collect();
+        let median_error = median(errors.clone());
+        if pass == 1 {
+            half_thickness = 2.0 * median_error;
+            if params.tolerance.is_none() {
+                resolved.tolerance = 0.1 * median_error;
+            }
+        }
+        let tol = resolved.tolerance;
+        let mut moved = 0;
+        let mut capped = 0;
+        let mut next = current.clone();
+        for (i, (step, out, _)) in steps.iter().enumerate() {
+            capped += out.capped as usize;
+            radii[i] = out.h;
+            if let Some(st) = step {
+                tangents[i] = st.tangent;
+                if st.error > tol {
+                    next[i] = st.moved;
+                    moved += 1;
+                }
+            }
+        }
+        passes.push(PassReport {
+            pass,
+            moved,
+            median_error,
+            max_error: errors.iter().copied().fold(0.0, Real::max),
+            median_radius: median(steps.iter().map(|s| s.1.h).collect()),
+            capped,
+            median_neighbours: median(steps.iter().map(|s| s.2 as Real).collect()) as usize,
+        });
+        current = next;
+        if moved == 0 {
+            break;
+        }
+    }
+    Ok(Thinning {
+        points: current,
+        tangents,
+        radii,
+        passes,
+        params: resolved,
+        spacing,
+        half_thickness,
+    })
+}
