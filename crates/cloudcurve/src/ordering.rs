@@ -1,1 +1,318 @@
-//! (in progress)
+//! Ordering a thin cloud into a polyline (paper §5, Fig. 11).
+
+use crate::error::{Error, Result};
+use crate::linalg::symmetric_eigen;
+use crate::neighbours::NeighbourIndex;
+use crate::point::{dist, dot, normalize, scale, sub, Point, Real};
+use crate::rng::Rng;
+
+/// Parameters of the ordering walk.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OrderParams {
+    /// Ball radius `h`: the walk steps to the furthest point ahead within `h`.
+    pub h: Real,
+    /// Seed choosing the start point (when `start` is `None`).
+    pub seed: u64,
+    /// Explicit start point index.
+    pub start: Option<usize>,
+    /// Largest turn allowed between two steps, in degrees (default 60): a candidate behind
+    /// this cone is never taken, so the walk cannot double back.
+    pub max_turn_degrees: Real,
+}
+
+impl OrderParams {
+    /// Ordering with ball radius `h`, seed 0 and the default turn limit.
+    pub fn new(h: Real) -> Self {
+        OrderParams {
+            h,
+            seed: 0,
+            start: None,
+            max_turn_degrees: 60.0,
+        }
+    }
+}
+
+/// An ordered polyline through a thin cloud.
+#[derive(Debug, Clone)]
+pub struct Ordering<const D: usize> {
+    /// The ordered points (a subset of the thin cloud).
+    pub points: Vec<Point<D>>,
+    /// Index of each ordered point in the thin cloud (= in the input).
+    pub indices: Vec<u32>,
+    /// Whether the walk came back to its start: a closed curve.
+    pub closed: bool,
+    /// The start point of the walk.
+    pub start: usize,
+    /// Thin points never within `h` of the walk (other components, stragglers).
+    pub unvisited: usize,
+}
+
+const FREE: u32 = u32::MAX;
+
+struct Walker<'a, const D: usize> {
+    pts: &'a [Point<D>],
+    index: NeighbourIndex<D>,
+    h: Real,
+    cos_turn: Real,
+    consumed: Vec<u32>,
+    ball: Vec<usize>,
+}
+
+impl<const D: usize> Walker<'_, D> {
+    fn gather(&mut self, c: &Point<D>) {
+        self.ball.clear();
+        let ball = &mut self.ball;
+        self.index.for_each_within(c, self.h, |j, _| ball.push(j));
+        // The kd-tree visits in its own order; sort so ties resolve by index (deterministic).
+        self.ball.sort_unstable();
+    }
+
+    /// Principal direction of the points in the current ball.
+    fn direction(&self, c: &Point<D>) -> Option<Point<D>> {
+        if self.ball.len() < 2 {
+            return None;
+        }
+        let mut cov = [[0.0; D]; D];
+        let mut mean = [0.0; D];
+        for &j in &self.ball {
+            let v = sub(&self.pts[j], c);
+            for k in 0..D {
+                mean[k] += v[k];
+            }
+        }
+        let n = self.ball.len() as Real;
+        mean = scale(&mean, 1.0 / n);
+        for &j in &self.ball {
+            let v = sub(&sub(&self.pts[j], c), &mean);
+            for a in 0..D {
+                for b in a..D {
+                    cov[a][b] += v[a] * v[b];
+                }
+            }
+        }
+        let e = symmetric_eigen(&cov);
+        if e.values[0] > 0.0 {
+            Some(e.vectors[0])
+        } else {
+            None
+        }
+    }
+
+    /// Walks from `start` with initial heading `heading`; returns the visited points after the
+    /// start. `first` marks the first walk, which consumes only the half ball ahead of the
+    /// start so the opposite walk can still leave from it.
+    fn walk(&mut self, start: usize, heading: Point<D>, step_id: &mut u32, first: bool) -> Vec<usize> {
+        let mut out = Vec::new();
+        let mut cur = start;
+        let mut dir = heading;
+        let mut first_step = first;
+        loop {
+            let c = self.pts[cur];
+            self.gather(&c);
+            let line = self.direction(&c).unwrap_or(dir);
+            let line = if dot(&line, &dir) < 0.0 { scale(&line, -1.0) } else { line };
+            let mut best: Option<(Real, usize)> = None;
+            for &j in &self.ball {
+                if self.consumed[j] != FREE || j == cur {
+                    continue;
+                }
+                let v = sub(&self.pts[j], &c);
+                let d = dist(&self.pts[j], &c);
+                if d == 0.0 || dot(&v, &line) <= 0.0 || dot(&v, &dir) < self.cos_turn * d {
+                    continue;
+                }
+                if best.is_none_or(|(bd, _)| d > bd) {
+                    best = Some((d, j));
+                }
+            }
+            *step_id += 1;
+            for &j in &self.ball {
+                if self.consumed[j] != FREE {
+                    continue;
+                }
+                let ahead = dot(&sub(&self.pts[j], &c), &line) >= 0.0;
+                if !first_step || ahead {
+                    self.consumed[j] = *step_id;
+                }
+            }
+            first_step = false;
+            let Some((_, next)) = best else {
+                return out;
+            };
+            dir = normalize(&sub(&self.pts[next], &c)).unwrap_or(line);
+            self.consumed[next] = *step_id;
+            out.push(next);
+            cur = next;
+        }
+    }
+}
+
+/// Orders a thin cloud: the paper's walk from a (seeded) random point, outwards in both
+/// directions.
+///
+/// # Algorithm
+/// Paper §5: at the current point `P*` take the ball `B` of radius `h`, split it by the sign
+/// of `⟨v, L*⟩` (`L*` the local line, here the principal axis of `B`, oriented along the walk),
+/// and step to the furthest point on the side ahead; repeat from the start in the opposite
+/// direction. Beyond the paper:
+/// - every point of a ball once visited is *consumed* and never stepped to again, and a step
+///   may turn by at most `max_turn_degrees`: no double-backs;
+/// - the first walk consumes only the half ball ahead of the start, so the second can leave;
+/// - **closed curves**: when the first walk runs out of points within `1.5 h` of its start after
+///   at least four steps, the curve is closed and the second walk is skipped.
+///
+/// # Errors
+/// [`Error::InvalidParameter`] for `h ≤ 0`; [`Error::TooFewPoints`] for an empty cloud.
+pub fn order<const D: usize>(thin: &[Point<D>], params: &OrderParams) -> Result<Ordering<D>> {
+    if !(params.h > 0.0 && params.h.is_finite()) {
+        return Err(Error::InvalidParameter {
+            name: "h",
+            value: params.h.to_string(),
+            reason: "the ordering radius must be a positive number".into(),
+        });
+    }
+    if thin.is_empty() {
+        return Err(Error::TooFewPoints {
+            stage: "ordering",
+            needed: 1,
+            got: 0,
+        });
+    }
+    let n = thin.len();
+    let start = match params.start {
+        Some(s) if s < n => s,
+        Some(s) => {
+            return Err(Error::InvalidParameter {
+                name: "start",
+                value: s.to_string(),
+                reason: format!("the cloud has {n} points"),
+            })
+        }
+        None => Rng::new(params.seed).below(n),
+    };
+    let mut w = Walker {
+        pts: thin,
+        index: NeighbourIndex::new(thin)?,
+        h: params.h,
+        cos_turn: params.max_turn_degrees.to_radians().cos(),
+        consumed: vec![FREE; n],
+        ball: Vec::new(),
+    };
+    let c0 = thin[start];
+    w.gather(&c0);
+    let mut heading = w.direction(&c0).unwrap_or_else(|| {
+        let mut e = [0.0; D];
+        e[0] = 1.0;
+        e
+    });
+    // Orient the first heading canonically (largest component positive) so the result does not
+    // depend on the eigen-solver's sign.
+    let big = (0..D)
+        .max_by(|&a, &b| heading[a].abs().total_cmp(&heading[b].abs()))
+        .unwrap_or(0);
+    if heading[big] < 0.0 {
+        heading = scale(&heading, -1.0);
+    }
+    w.consumed[start] = 0;
+    let mut step_id = 0;
+    let forward = w.walk(start, heading, &mut step_id, true);
+    let closed = forward.len() >= 4
+        && forward
+            .last()
+            .is_some_and(|&l| dist(&thin[l], &c0) < 1.5 * params.h);
+    let backward = if closed {
+        Vec::new()
+    } else {
+        w.walk(start, scale(&heading, -1.0), &mut step_id, false)
+    };
+    let mut indices: Vec<u32> = backward.iter().rev().map(|&i| i as u32).collect();
+    indices.push(start as u32);
+    indices.extend(forward.iter().map(|&i| i as u32));
+    let unvisited = w.consumed.iter().filter(|&&c| c == FREE).count();
+    Ok(Ordering {
+        points: indices.iter().map(|&i| thin[i as usize]).collect(),
+        indices,
+        closed,
+        start,
+        unvisited,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rng::Rng;
+
+    fn circle(n: usize, seed: u64) -> Vec<Point<2>> {
+        let mut rng = Rng::new(seed);
+        (0..n)
+            .map(|_| {
+                let t = rng.range(0.0, std::f64::consts::TAU);
+                [5.0 * t.cos(), 5.0 * t.sin()]
+            })
+            .collect()
+    }
+
+    fn check_no_double_back<const D: usize>(o: &Ordering<D>) {
+        for w in o.points.windows(3) {
+            let a = sub(&w[1], &w[0]);
+            let b = sub(&w[2], &w[1]);
+            assert!(dot(&a, &b) > 0.0, "double back at {:?}", w);
+        }
+        let mut seen = o.indices.clone();
+        seen.sort();
+        seen.dedup();
+        assert_eq!(seen.len(), o.indices.len(), "a point visited twice");
+    }
+
+    #[test]
+    fn single_point_orders_to_itself() {
+        let o = order(&[[1.0, 1.0]], &OrderParams::new(0.5)).unwrap();
+        assert_eq!(o.indices, vec![0]);
+        assert!(!o.closed);
+    }
+
+    #[test]
+    fn rejects_bad_radius_and_empty_cloud() {
+        assert!(order::<2>(&[], &OrderParams::new(1.0)).is_err());
+        assert!(order(&[[0.0, 0.0]], &OrderParams::new(-1.0)).is_err());
+        assert!(order(&[[0.0, 0.0]], &OrderParams::new(Real::NAN)).is_err());
+    }
+
+    #[test]
+    fn open_line_is_walked_end_to_end_from_any_start() {
+        let pts: Vec<Point<2>> = (0..200).map(|i| [i as Real * 0.05, 0.0]).collect();
+        for seed in 0..10 {
+            let o = order(&pts, &OrderParams { seed, ..OrderParams::new(0.3) }).unwrap();
+            assert!(!o.closed);
+            check_no_double_back(&o);
+            let xs: Vec<Real> = o.points.iter().map(|p| p[0]).collect();
+            let (lo, hi) = (xs[0].min(*xs.last().unwrap()), xs[0].max(*xs.last().unwrap()));
+            assert!(lo < 0.3 && hi > 9.95 - 0.3, "{lo} {hi}");
+            assert_eq!(o.unvisited, 0);
+        }
+    }
+
+    #[test]
+    fn circle_is_detected_closed_and_arc_open() {
+        let pts = circle(2000, 1);
+        for seed in 0..5 {
+            let o = order(&pts, &OrderParams { seed, ..OrderParams::new(0.5) }).unwrap();
+            assert!(o.closed, "seed {seed}");
+            check_no_double_back(&o);
+            assert!(o.points.len() > 50 && o.points.len() < 120, "{}", o.points.len());
+        }
+        let arc: Vec<Point<2>> = pts.into_iter().filter(|p| p[1] > -3.0).collect();
+        let o = order(&arc, &OrderParams::new(0.5)).unwrap();
+        assert!(!o.closed);
+        check_no_double_back(&o);
+    }
+
+    #[test]
+    fn same_seed_same_order() {
+        let pts = circle(500, 9);
+        let a = order(&pts, &OrderParams { seed: 4, ..OrderParams::new(0.5) }).unwrap();
+        let b = order(&pts, &OrderParams { seed: 4, ..OrderParams::new(0.5) }).unwrap();
+        assert_eq!(a.indices, b.indices);
+    }
+}
