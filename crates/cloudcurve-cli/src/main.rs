@@ -1,2 +1,34 @@
-//! The `cloudcurve` command.
-fn main() {}
+//! The `cloudcurve` command: parses flags, resolves them into library parameters and calls
+//! the library. No algorithm lives here.
+
+mod args;
+mod commands;
+mod resolve;
+
+use clap::Parser;
+use std::process::ExitCode;
+
+fn main() -> ExitCode {
+    let cli = args::Cli::parse();
+    match run(cli) {
+        Ok(code) => code,
+        Err(err) => {
+            // A closed pipe (e.g. `| head`) is not an error worth reporting.
+            if let Some(io) = err.downcast_ref::<std::io::Error>() {
+                if io.kind() == std::io::ErrorKind::BrokenPipe {
+                    return ExitCode::SUCCESS;
+                }
+            }
+            eprintln!("cloudcurve: error: {err:#}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn run(cli: args::Cli) -> anyhow::Result<ExitCode> {
+    match cli.command {
+        args::Command::Reconstruct(a) => commands::reconstruct::run(&a),
+        args::Command::Generate(a) => commands::generate::run(&a),
+    }?;
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,1 +1,293 @@
-//! (in progress)
+//! The whole pipeline: cloud → thin cloud → ordered points → B-spline (paper §2–§5).
+
+use crate::bspline::{fit, BSpline, Fit, FitParams};
+use crate::error::{Error, Result};
+use crate::mls::{thin, ThinParams, Thinning};
+use crate::ordering::{order, OrderParams, Ordering};
+use crate::point::{add, validate_finite, Aabb, Point, Real};
+use serde::Serialize;
+use std::time::Instant;
+
+/// Parameters of [`reconstruct`]; every `None` is chosen from the cloud (DESIGN §2) and the
+/// chosen value is reported in [`Reconstruction::params`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReconstructParams {
+    /// Thinning parameters (§2–§4).
+    pub thin: ThinParams,
+    /// Ordering ball radius `h` (§5). Default: see [`resolve_order_radius`].
+    pub order_h: Option<Real>,
+    /// Seed of every random choice (the ordering's start point).
+    pub seed: u64,
+    /// B-spline degree (the paper's 2).
+    pub degree: usize,
+    /// Fixed number of control points; `None` = the fewest meeting `fit_tolerance`.
+    pub control_points: Option<usize>,
+    /// Largest distance of an ordered point from the curve when the number of control points
+    /// is automatic. Default 0.25 × the estimated mean half-thickness.
+    pub fit_tolerance: Option<Real>,
+    /// Force an open (`Some(false)`) or closed (`Some(true)`) curve; `None` = detect.
+    pub closed: Option<bool>,
+    /// Number of curve samples in the result (≥ 2; default 1000).
+    pub samples: usize,
+}
+
+impl Default for ReconstructParams {
+    fn default() -> Self {
+        ReconstructParams {
+            thin: ThinParams::default(),
+            order_h: None,
+            seed: 0,
+            degree: 2,
+            control_points: None,
+            fit_tolerance: None,
+            closed: None,
+            samples: 1000,
+        }
+    }
+}
+
+/// Every value the pipeline used, automatic ones included.
+#[derive(Debug, Clone, Serialize)]
+pub struct ResolvedParams {
+    /// Thinning parameters.
+    #[serde(flatten)]
+    pub thin: crate::mls::thinning::ResolvedThinParams,
+    /// Ordering radius `h`.
+    pub h: Real,
+    /// Seed.
+    pub seed: u64,
+    /// Degree.
+    pub degree: usize,
+    /// Number of control points (as fitted, before any wrapping of a closed curve).
+    pub control_points: usize,
+    /// Whether the number of control points was chosen automatically.
+    pub control_points_automatic: bool,
+    /// Fit tolerance.
+    pub fit_tolerance: Real,
+    /// Open/closed as requested (`null` = detected).
+    pub closed_requested: Option<bool>,
+    /// Number of samples.
+    pub samples: usize,
+}
+
+/// Wall time of each stage, in milliseconds.
+#[derive(Debug, Clone, Copy, Default, Serialize)]
+pub struct Timings {
+    /// Thinning (all passes, EMST included).
+    pub thinning: f64,
+    /// Ordering.
+    pub ordering: f64,
+    /// B-spline fit.
+    pub fit: f64,
+    /// Sampling and diagnostics.
+    pub diagnostics: f64,
+}
+
+/// What the pipeline produced, and how.
+#[derive(Debug, Clone)]
+pub struct Reconstruction<const D: usize> {
+    /// Number of input points.
+    pub input_points: usize,
+    /// The thinning stage (thin cloud, per-pass reports).
+    pub thinning: Thinning<D>,
+    /// The ordering stage.
+    pub ordering: Ordering<D>,
+    /// The fitted curve and its errors on the ordered points.
+    pub fit: Fit<D>,
+    /// The curve sampled evenly in parameter.
+    pub samples: Vec<Point<D>>,
+    /// Whether the curve is closed.
+    pub closed: bool,
+    /// Parameters used.
+    pub params: ResolvedParams,
+    /// Stage timings.
+    pub timings: Timings,
+}
+
+impl<const D: usize> Reconstruction<D> {
+    /// The fitted B-spline.
+    pub fn curve(&self) -> &BSpline<D> {
+        &self.fit.curve
+    }
+}
+
+/// The ordering radius used when none is given: the estimated mean half-thickness of the
+/// cloud, but at least 3× the median nearest-neighbour spacing of the thin cloud's input, so
+/// that a step always finds points ahead.
+pub fn resolve_order_radius(half_thickness: Real, spacing: Real, h0: Real) -> Real {
+    let h = half_thickness.max(3.0 * spacing);
+    if h > 0.0 {
+        h
+    } else {
+        h0
+    }
+}
+
+fn translate_curve<const D: usize>(curve: &BSpline<D>, by: &Point<D>) -> Result<BSpline<D>> {
+    let cps = curve.control_points().iter().map(|p| add(p, by)).collect();
+    BSpline::new(curve.degree(), curve.knots().to_vec(), cps, curve.is_closed())
+}
+
+fn ms(t: Instant) -> f64 {
+    (t.elapsed().as_secs_f64() * 1e6).round() / 1e3
+}
+
+fn translate<const D: usize>(points: &mut [Point<D>], by: &Point<D>) {
+    for p in points.iter_mut() {
+        *p = add(p, by);
+    }
+}
+
+/// Reconstructs a curve from an unorganized cloud.
+///
+/// # Algorithm
+/// The cloud is first translated to its bounding-box centre (so coordinates near 10¹² lose no
+/// precision), then thinned by iterated MLS ([`crate::mls::thin`], §2–§4), ordered
+/// ([`crate::ordering::order`], §5) and fitted with a least-squares B-spline
+/// ([`crate::bspline::fit`], §5 and Piegl & Tiller §9.4.1); the results are translated back.
+///
+/// # Errors
+/// [`Error::NonFinite`], [`Error::TooFewPoints`], [`Error::Degenerate`] for bad input;
+/// [`Error::InvalidParameter`] for bad parameters; [`Error::Fit`] when no curve can be fitted.
+pub fn reconstruct<const D: usize>(
+    points: &[Point<D>],
+    params: &ReconstructParams,
+) -> Result<Reconstruction<D>> {
+    validate_finite(points)?;
+    params.thin.validate()?;
+    if let Some(h) = params.order_h {
+        if !(h > 0.0 && h.is_finite()) {
+            return Err(Error::InvalidParameter {
+                name: "h",
+                value: h.to_string(),
+                reason: "the ordering radius must be a positive number".into(),
+            });
+        }
+    }
+    if params.samples < 2 {
+        return Err(Error::InvalidParameter {
+            name: "samples",
+            value: params.samples.to_string(),
+            reason: "at least 2 samples are needed".into(),
+        });
+    }
+    if points.len() < 3 {
+        return Err(Error::TooFewPoints {
+            stage: "reconstruction",
+            needed: 3,
+            got: points.len(),
+        });
+    }
+    let bbox = Aabb::of(points).expect("non-empty");
+    if bbox.diagonal() == 0.0 {
+        return Err(Error::Degenerate {
+            points: points.len(),
+        });
+    }
+    let centre = bbox.centre();
+    let neg: Point<D> = std::array::from_fn(|k| -centre[k]);
+    let mut local = points.to_vec();
+    translate(&mut local, &neg);
+
+    let t = Instant::now();
+    let mut thinning = thin(&local, &params.thin)?;
+    let t_thin = ms(t);
+
+    let t = Instant::now();
+    let h = params.order_h.unwrap_or_else(|| {
+        resolve_order_radius(thinning.half_thickness, thinning.spacing, thinning.params.h0)
+    });
+    let mut ordering = order(
+        &thinning.points,
+        &OrderParams {
+            seed: params.seed,
+            ..OrderParams::new(h)
+        },
+    )?;
+    let t_order = ms(t);
+    let closed = params.closed.unwrap_or(ordering.closed);
+    if ordering.points.len() < 2 {
+        return Err(Error::NotCurveLike {
+            reason: format!(
+                "the thin cloud reduced to {} ordered point(s) with h = {h}; the cloud may be too small or h too large",
+                ordering.points.len()
+            ),
+        });
+    }
+
+    let t = Instant::now();
+    let fit_tolerance = params
+        .fit_tolerance
+        .unwrap_or(0.25 * thinning.half_thickness.max(thinning.spacing));
+    let fit_params = FitParams {
+        degree: params.degree,
+        control_points: params.control_points,
+        tolerance: fit_tolerance,
+        closed,
+        ..FitParams::default()
+    };
+    let mut fitted = fit(&ordering.points, &fit_params)?;
+    let t_fit = ms(t);
+
+    let t = Instant::now();
+    let mut samples = fitted.curve.sample(params.samples);
+    translate(&mut samples, &centre);
+    translate(&mut thinning.points, &centre);
+    translate(&mut ordering.points, &centre);
+    fitted.curve = translate_curve(&fitted.curve, &centre)?;
+    let t_diag = ms(t);
+    let control_points = fitted.control_points;
+    Ok(Reconstruction {
+        input_points: points.len(),
+        params: ResolvedParams {
+            thin: thinning.params,
+            h,
+            seed: params.seed,
+            degree: params.degree,
+            control_points,
+            control_points_automatic: params.control_points.is_none(),
+            fit_tolerance,
+            closed_requested: params.closed,
+            samples: params.samples,
+        },
+        thinning,
+        ordering,
+        fit: fitted,
+        samples,
+        closed,
+        timings: Timings {
+            thinning: t_thin,
+            ordering: t_order,
+            fit: t_fit,
+            diagnostics: t_diag,
+        },
+    })
+}
+
+
+#[cfg(feature = "plot")]
+impl<const D: usize> Reconstruction<D> {
+    /// An SVG figure of every stage (input, thin cloud, ordered points, curve), like the
+    /// paper's Figs. 13–16.
+    pub fn figure_svg(&self, input: &[Point<D>], title: &str) -> String {
+        let subtitle = format!(
+            "{} points · H₀={:.3g} · {} passes · h={:.3g} · {} ordered · {} control points · {}",
+            self.input_points,
+            self.params.thin.h0,
+            self.thinning.passes.len(),
+            self.params.h,
+            self.ordering.points.len(),
+            self.params.control_points,
+            if self.closed { "closed" } else { "open" }
+        );
+        let fig = crate::plot::Figure::new(title)
+            .with_subtitle(subtitle)
+            .with_input(input)
+            .with_thin(&self.thinning.points)
+            .with_ordered(&self.ordering.points)
+            .with_curve(&self.samples)
+            .with_control_polygon(self.curve().control_points())
+            .with_closed(self.closed);
+        crate::plot::render_svg(&fig)
+    }
+}

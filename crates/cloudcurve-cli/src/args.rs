@@ -1,0 +1,151 @@
+//! Raw command-line flags (clap derive). Checked and resolved in `resolve.rs`.
+
+use clap::{Args, Parser, Subcommand};
+use std::path::PathBuf;
+
+/// Reconstruct smooth B-spline curves from unorganized, thick 2D/3D point clouds
+/// (In-Kwon Lee, "Curve reconstruction from unorganized points", CAGD 2000).
+#[derive(Debug, Parser)]
+#[command(name = "cloudcurve", version, about, long_about = None)]
+pub struct Cli {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Thin a point cloud, order it and fit a B-spline; write the result as JSON.
+    #[command(after_help = "EXAMPLES:\n  \
+        cloudcurve reconstruct data/spiral.xyz -o out/spiral.json --svg out/spiral.svg\n  \
+        cloudcurve reconstruct scan.ply -o scan.json --rho0 0.8 --control-points 40\n  \
+        cat cloud.csv | cloudcurve reconstruct - -o result.json --fixed-h --h0 1.0")]
+    Reconstruct(ReconstructArgs),
+    /// Write a seeded synthetic cloud with its true centre curve (paper §5).
+    #[command(after_help = "EXAMPLES:\n  \
+        cloudcurve generate spiral -n 1000 --seed 1 -o spiral.xyz --truth spiral-centre.xyz\n  \
+        cloudcurve generate sine -n 10000 --thickness varying --ratio 3 -o sine.ply\n  \
+        cloudcurve generate helix -n 5000 -o helix.xyz\n\n\
+        SHAPES:\n  2D: sine, spiral, arc, ellipse\n  3D: helix, trefoil, spiral3")]
+    Generate(GenerateArgs),
+}
+
+/// Flags of `cloudcurve reconstruct`.
+#[derive(Debug, Args)]
+pub struct ReconstructArgs {
+    /// Input cloud: .xyz/.txt/.csv (2, 3 or 6 columns) or .ply; `-` reads standard input.
+    pub input: PathBuf,
+    /// Output JSON (`cloudcurve-result`), written atomically.
+    #[arg(short, long)]
+    pub output: PathBuf,
+    /// Also write an SVG figure of every stage.
+    #[arg(long, value_name = "FIG.svg")]
+    pub svg: Option<PathBuf>,
+    /// Also write the thin cloud as PLY.
+    #[arg(long, value_name = "FILE.ply")]
+    pub thin_ply: Option<PathBuf>,
+    /// Also write the sampled curve as a PLY polyline.
+    #[arg(long, value_name = "FILE.ply")]
+    pub curve_ply: Option<PathBuf>,
+    /// Also write the sampled curve as an OBJ polyline.
+    #[arg(long, value_name = "FILE.obj")]
+    pub curve_obj: Option<PathBuf>,
+    /// Also write the curve samples as CSV (with their parameters).
+    #[arg(long, value_name = "FILE.csv")]
+    pub samples_csv: Option<PathBuf>,
+    /// Seed of every random choice (the ordering's start point).
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+
+    /// Initial MLS radius H₀ [default: from the cloud's spacing].
+    #[arg(long, help_heading = "Thinning")]
+    pub h0: Option<f64>,
+    /// Increment ε_h of H in Algorithm 2 [default: H₀/2].
+    #[arg(long, help_heading = "Thinning")]
+    pub eps_h: Option<f64>,
+    /// Correlation threshold ρ₀ in (0, 1): H grows while ρ < ρ₀.
+    #[arg(long, default_value_t = 0.7, help_heading = "Thinning")]
+    pub rho0: f64,
+    /// Largest H [default: 0.2 × bounding-box diagonal].
+    #[arg(long, help_heading = "Thinning")]
+    pub h_max: Option<f64>,
+    /// Use a fixed H = H₀ instead of Algorithm 2 (the paper's Fig. 8(b)).
+    #[arg(long, help_heading = "Thinning")]
+    pub fixed_h: bool,
+    /// Neighbourhoods along the EMST (Algorithm 1) or plain balls (Fig. 5(a)).
+    #[arg(long, default_value = "emst", value_parser = ["emst", "ball"], help_heading = "Thinning")]
+    pub neighbourhood: String,
+    /// Weight function: cubic (eq. 5) or gaussian (eq. 2).
+    #[arg(long, default_value = "cubic", value_parser = ["cubic", "gaussian"], help_heading = "Thinning")]
+    pub weight: String,
+    /// ε* tolerance: a point is moved while its error exceeds it [default: 0.1 × median ε* of pass 1].
+    #[arg(long, help_heading = "Thinning")]
+    pub tolerance: Option<f64>,
+    /// Most thinning passes.
+    #[arg(long, default_value_t = 4, help_heading = "Thinning")]
+    pub passes: usize,
+    /// Fewest neighbours before the correlation is trusted.
+    #[arg(long, default_value_t = 8, help_heading = "Thinning")]
+    pub min_neighbours: usize,
+    /// A neighbourhood stops growing at this many points.
+    #[arg(long, default_value_t = 3000, help_heading = "Thinning")]
+    pub max_neighbours: usize,
+
+    /// Ordering ball radius h (§5) [default: estimated half-thickness].
+    #[arg(long, help_heading = "Ordering and fit")]
+    pub h: Option<f64>,
+    /// B-spline degree.
+    #[arg(long, default_value_t = 2, help_heading = "Ordering and fit")]
+    pub degree: usize,
+    /// Number of control points [default: fewest meeting --fit-tolerance].
+    #[arg(long, help_heading = "Ordering and fit")]
+    pub control_points: Option<usize>,
+    /// Largest distance of an ordered point from the curve [default: 0.25 × half-thickness].
+    #[arg(long, help_heading = "Ordering and fit")]
+    pub fit_tolerance: Option<f64>,
+    /// Force a closed curve.
+    #[arg(long, conflicts_with = "open", help_heading = "Ordering and fit")]
+    pub closed: bool,
+    /// Force an open curve.
+    #[arg(long, help_heading = "Ordering and fit")]
+    pub open: bool,
+    /// Number of curve samples in the result.
+    #[arg(long, default_value_t = 1000, help_heading = "Ordering and fit")]
+    pub samples: usize,
+
+    /// Add per-stage wall times to the JSON (makes the output differ between runs).
+    #[arg(long)]
+    pub timings: bool,
+    /// Print nothing on success.
+    #[arg(short, long)]
+    pub quiet: bool,
+}
+
+/// Flags of `cloudcurve generate`.
+#[derive(Debug, Args)]
+pub struct GenerateArgs {
+    /// Shape: sine, spiral, arc, ellipse (2D); helix, trefoil, spiral3 (3D).
+    pub shape: String,
+    /// Number of points.
+    #[arg(short = 'n', long, default_value_t = 1000)]
+    pub points: usize,
+    /// Seed.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Thickness profile along the curve.
+    #[arg(long, default_value = "constant", value_parser = ["constant", "varying"])]
+    pub thickness: String,
+    /// Ratio of largest to smallest half-thickness for `--thickness varying`.
+    #[arg(long, default_value_t = 3.0)]
+    pub ratio: f64,
+    /// Mean half-thickness (tube radius in 3D) [default: the shape's].
+    #[arg(long)]
+    pub half_thickness: Option<f64>,
+    /// Output cloud: .xyz/.txt/.csv or .ply.
+    #[arg(short, long)]
+    pub output: PathBuf,
+    /// Also write the true centre curve (dense polyline) here.
+    #[arg(long, value_name = "FILE")]
+    pub truth: Option<PathBuf>,
+}

@@ -1,0 +1,90 @@
+//! `cloudcurve reconstruct`.
+
+use super::write_file;
+use crate::args::ReconstructArgs;
+use crate::resolve::reconstruct_params;
+use anyhow::{bail, Result};
+use cloudcurve::io::{self, result_json};
+use cloudcurve::reconstruct::{reconstruct, Reconstruction};
+use std::path::PathBuf;
+
+/// Runs the command.
+pub fn run(a: &ReconstructArgs) -> Result<()> {
+    let params = reconstruct_params(a)?;
+    let table = io::read_points(&a.input)?;
+    match table.dimension {
+        2 => {
+            let pts = table.points::<2>();
+            finish(a, &pts, reconstruct(&pts, &params)?)
+        }
+        3 => {
+            let pts = table.points::<3>();
+            finish(a, &pts, reconstruct(&pts, &params)?)
+        }
+        d => bail!("{}: {d}-dimensional points are not supported", table.source_name),
+    }
+}
+
+fn finish<const D: usize>(a: &ReconstructArgs, input: &[[f64; D]], rec: Reconstruction<D>) -> Result<()> {
+    // Render every output in memory first, so that a failure leaves no output at all.
+    let mut outputs: Vec<(PathBuf, Vec<u8>)> = Vec::new();
+    let json = result_json::to_json(&rec, a.timings);
+    let mut text = serde_json::to_string_pretty(&json)?;
+    text.push('\n');
+    outputs.push((a.output.clone(), text.into_bytes()));
+    if let Some(path) = &a.svg {
+        let svg = rec.figure_svg(input, &a.input.display().to_string());
+        outputs.push((path.clone(), svg.into_bytes()));
+    }
+    let comment = format!("cloudcurve {}", env!("CARGO_PKG_VERSION"));
+    if let Some(path) = &a.thin_ply {
+        let mut b = Vec::new();
+        io::write_points_ply(&mut b, &rec.thinning.points, &comment)?;
+        outputs.push((path.clone(), b));
+    }
+    if let Some(path) = &a.curve_ply {
+        let mut b = Vec::new();
+        io::write_polyline_ply(&mut b, &rec.samples, rec.closed, &comment)?;
+        outputs.push((path.clone(), b));
+    }
+    if let Some(path) = &a.curve_obj {
+        let mut b = Vec::new();
+        io::write_polyline_obj(&mut b, &rec.samples, rec.closed, &comment)?;
+        outputs.push((path.clone(), b));
+    }
+    if let Some(path) = &a.samples_csv {
+        let mut b = Vec::new();
+        io::write_samples_csv(&mut b, &rec.samples, None)?;
+        outputs.push((path.clone(), b));
+    }
+    for (path, bytes) in &outputs {
+        write_file(path, bytes)?;
+    }
+    if !a.quiet {
+        let last = rec.thinning.passes.last();
+        eprintln!(
+            "cloudcurve: {} points ({}D) → {} passes (last moved {}) → {} ordered points → {} {} B-spline, {} control points, max fit error {:.4} (tolerance {:.4}) → {}",
+            rec.input_points,
+            D,
+            rec.thinning.passes.len(),
+            last.map(|p| p.moved).unwrap_or(0),
+            rec.ordering.points.len(),
+            if rec.closed { "closed" } else { "open" },
+            ordinal_degree(rec.params.degree),
+            rec.params.control_points,
+            rec.fit.max_error,
+            rec.params.fit_tolerance,
+            a.output.display()
+        );
+    }
+    Ok(())
+}
+
+fn ordinal_degree(p: usize) -> String {
+    match p {
+        1 => "linear".into(),
+        2 => "quadratic".into(),
+        3 => "cubic".into(),
+        p => format!("degree-{p}"),
+    }
+}

@@ -1,0 +1,93 @@
+//! The curve must not depend on where the cloud sits, how it is turned or scaled, or the
+//! order of its points.
+
+use cloudcurve::generate::{curve2, GenerateParams, Shape2, Thickness};
+use cloudcurve::metrics::compare_polylines;
+use cloudcurve::reconstruct::{reconstruct, ReconstructParams};
+use cloudcurve::rng::Rng;
+use cloudcurve::Point;
+
+fn cloud(shape: Shape2) -> (Vec<Point<2>>, f64) {
+    let s = curve2(
+        shape,
+        &GenerateParams {
+            points: 2000,
+            seed: 3,
+            thickness: Thickness::Varying { ratio: 3.0 },
+            ..GenerateParams::default()
+        },
+    )
+    .unwrap();
+    (s.points, s.mean_half_thickness)
+}
+
+/// Reconstructs `pts` transformed by `f`, maps the curve back with `back`, and returns the
+/// Hausdorff distance to the untransformed reconstruction, in units of the half-thickness.
+fn deviation(
+    pts: &[Point<2>],
+    r: f64,
+    f: impl Fn(&Point<2>) -> Point<2>,
+    back: impl Fn(&Point<2>) -> Point<2>,
+) -> f64 {
+    let base = reconstruct(pts, &ReconstructParams::default()).unwrap();
+    let moved: Vec<Point<2>> = pts.iter().map(&f).collect();
+    let rec = reconstruct(&moved, &ReconstructParams::default()).unwrap();
+    assert_eq!(rec.closed, base.closed);
+    let samples: Vec<Point<2>> = rec.samples.iter().map(&back).collect();
+    compare_polylines(&samples, rec.closed, &base.samples, base.closed, r).hausdorff / r
+}
+
+/// Tolerance on the Hausdorff distance between transformed and untransformed curves, in
+/// half-thicknesses. Exact invariance holds for the thinning up to rounding; the ordering
+/// start and the automatic number of control points may change slightly with rounding, so
+/// curves may differ by a small fraction of the thickness.
+const TOL: f64 = 0.15;
+
+#[test]
+fn rotation_by_an_arbitrary_angle_rotates_the_curve() {
+    for shape in [Shape2::Spiral, Shape2::Ellipse] {
+        let (pts, r) = cloud(shape);
+        let (c, s) = (0.83f64.cos(), 0.83f64.sin());
+        let d = deviation(
+            &pts,
+            r,
+            |p| [c * p[0] - s * p[1], s * p[0] + c * p[1]],
+            |p| [c * p[0] + s * p[1], -s * p[0] + c * p[1]],
+        );
+        assert!(d < TOL, "{shape:?}: {d}");
+    }
+}
+
+#[test]
+fn translation_by_a_million_translates_the_curve() {
+    let (pts, r) = cloud(Shape2::Sine);
+    let d = deviation(&pts, r, |p| [p[0] + 1e6, p[1] - 1e6], |p| [p[0] - 1e6, p[1] + 1e6]);
+    assert!(d < TOL, "{d}");
+}
+
+#[test]
+fn scaling_by_a_thousandth_and_a_thousand_scales_the_curve() {
+    let (pts, r) = cloud(Shape2::Arc);
+    for k in [1e-3, 1e3] {
+        let d = deviation(&pts, r, |p| [p[0] * k, p[1] * k], |p| [p[0] / k, p[1] / k]);
+        assert!(d < TOL, "scale {k}: {d}");
+    }
+}
+
+#[test]
+fn shuffling_the_points_gives_the_same_curve() {
+    let (pts, r) = cloud(Shape2::Spiral);
+    let base = reconstruct(&pts, &ReconstructParams::default()).unwrap();
+    let mut order: Vec<usize> = (0..pts.len()).collect();
+    Rng::new(99).shuffle(&mut order);
+    let shuffled: Vec<Point<2>> = order.iter().map(|&i| pts[i]).collect();
+    let rec = reconstruct(&shuffled, &ReconstructParams::default()).unwrap();
+    // The thin cloud is order-independent exactly (Jacobi passes): compare point by point.
+    for (k, &i) in order.iter().enumerate() {
+        let a = rec.thinning.points[k];
+        let b = base.thinning.points[i];
+        assert!((a[0] - b[0]).abs() < 1e-9 && (a[1] - b[1]).abs() < 1e-9);
+    }
+    let d = compare_polylines(&rec.samples, rec.closed, &base.samples, base.closed, r).hausdorff / r;
+    assert!(d < TOL, "{d}");
+}
