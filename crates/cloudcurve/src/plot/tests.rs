@@ -231,6 +231,37 @@ fn absent_layers_are_not_in_the_legend() {
 }
 
 #[test]
+fn closed_curve_and_control_polygon_are_closed() {
+    let mut rng = Rng::new(4);
+    let cloud: Vec<[f64; 2]> = (0..1500)
+        .map(|_| {
+            let t = rng.range(0.0, TAU);
+            let r = 2.0 + 0.15 * rng.normal();
+            [r * t.cos(), r * t.sin()]
+        })
+        .collect();
+    let curve = circle(400, 2.0);
+    let control: Vec<[f64; 2]> = circle(12, 2.1)[..12].to_vec();
+    let ordered: Vec<[f64; 2]> = circle(40, 2.0)[..40].to_vec();
+    let svg = render_svg(
+        &Figure::new("closed")
+            .with_subtitle("1500 points · closed quadratic B-spline")
+            .with_input(&cloud)
+            .with_ordered(&ordered)
+            .with_curve(&curve)
+            .with_control_polygon(&control)
+            .with_closed(true),
+    );
+    keep("closed", &svg);
+    assert!(svg.contains("closed B-spline (12 control points)"));
+    for class in ["curve", "control-polygon", "ordered-line"] {
+        let start = svg.find(&format!("class=\"{class}\"")).unwrap();
+        let tag = &svg[start..start + svg[start..].find("/>").unwrap()];
+        assert!(tag.contains("Z\""), "{class} is closed");
+    }
+}
+
+#[test]
 fn circle_has_equal_pixel_width_and_height() {
     for (name, offset, stretch) in [("wide", 0.0, 4.0), ("tall", 10.0, 0.25)] {
         let c = circle(720, 1.0);
@@ -290,6 +321,7 @@ fn big_input_is_subsampled_and_says_so() {
             .with_thin(&thin)
             .with_curve(&truth),
     );
+    keep("million", &svg);
     assert!(svg.contains("input 1,000,000 (every 50th drawn)"));
     assert!(svg.contains("thin 100,000 (every 5th drawn)"));
     let start = svg.find("class=\"input\"").unwrap();
