@@ -1,0 +1,211 @@
+//! [`write_atomic`]: temporary file in the target's directory, then a rename.
+
+use std::fs::{self, File, OpenOptions};
+use std::io::{self, BufWriter, Write};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use crate::Error;
+
+/// Distinguishes temporary files of one process (several threads may write at once).
+static COUNTER: AtomicUsize = AtomicUsize::new(0);
+
+/// Removes the temporary file when dropped, unless it was renamed into place; this also
+/// covers a panic inside the caller's closure.
+struct TempGuard {
+    path: PathBuf,
+    armed: bool,
+}
+
+impl Drop for TempGuard {
+    fn drop(&mut self) {
+        if self.armed {
+            let _ = fs::remove_file(&self.path);
+        }
+    }
+}
+
+/// Writes a file atomically: `write` fills a temporary file in the same directory, which is
+/// then flushed, synced and renamed over `path`.
+///
+/// Readers of `path` see the old content or the new one, never a part. The temporary file is
+/// `.NAME.PID.N.tmp` beside the target (same file system, so the rename is atomic), opened
+/// with `create_new` so it never clobbers another file. Output goes through a
+/// [`BufWriter`], so `write` can emit many small pieces. On Unix the directory is synced
+/// after the rename, best effort. The new file gets default permissions, not those of the
+/// file it replaces.
+///
+/// # Errors
+/// [`Error::Write`] naming `path` when the directory does not exist or is not writable,
+/// when `path` has no file name, when `write` returns an error, or when flushing, syncing or
+/// renaming fails. In every error case (and when `write` panics) the temporary file is
+/// removed and `path` is left as it was.
+pub fn write_atomic(
+    path: &Path,
+    write: impl FnOnce(&mut dyn Write) -> io::Result<()>,
+) -> Result<(), Error> {
+    let fail = |source: io::Error| Error::Write {
+        path: path.display().to_string(),
+        source,
+    };
+    let Some(name) = path.file_name() else {
+        return Err(fail(io::Error::new(
+            io::ErrorKind::InvalidInput,
+            "the path has no file name",
+        )));
+    };
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    let (file, guard) = create_temp(dir, &name.to_string_lossy()).map_err(fail)?;
+    let mut out = BufWriter::new(file);
+    write(&mut out).map_err(fail)?;
+    let file = out.into_inner().map_err(|e| fail(e.into_error()))?;
+    file.sync_all().map_err(fail)?;
+    drop(file);
+    fs::rename(&guard.path, path).map_err(fail)?;
+    let mut guard = guard;
+    guard.armed = false;
+    #[cfg(unix)]
+    if let Ok(d) = File::open(dir) {
+        let _ = d.sync_all();
+    }
+    Ok(())
+}
+
+/// Creates a new temporary file in `dir` for the target `name`.
+fn create_temp(dir: &Path, name: &str) -> io::Result<(File, TempGuard)> {
+    let pid = std::process::id();
+    let mut last = None;
+    // A stale file of a crashed run with our pid is skipped by trying the next number.
+    for _ in 0..16 {
+        let n = COUNTER.fetch_add(1, Ordering::Relaxed);
+        let path = dir.join(format!(".{name}.{pid}.{n}.tmp"));
+        match OpenOptions::new().write(true).create_new(true).open(&path) {
+            Ok(file) => return Ok((file, TempGuard { path, armed: true })),
+            Err(e) if e.kind() == io::ErrorKind::AlreadyExists => last = Some(e),
+            Err(e) => return Err(e),
+        }
+    }
+    Err(last.unwrap_or_else(|| io::Error::other("no free temporary file name")))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn temp_dir(name: &str) -> PathBuf {
+        let dir =
+            std::env::temp_dir().join(format!("cloudcurve-atomic-{name}-{}", std::process::id()));
+        let _ = fs::remove_dir_all(&dir);
+        fs::create_dir_all(&dir).unwrap();
+        dir
+    }
+
+    fn entries(dir: &Path) -> Vec<String> {
+        let mut names: Vec<String> = fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        names.sort();
+        names
+    }
+
+    #[test]
+    fn writes_and_replaces_the_target() {
+        let dir = temp_dir("ok");
+        let path = dir.join("out.txt");
+        write_atomic(&path, |w| w.write_all(b"first")).unwrap();
+        assert_eq!(fs::read_to_string(&path).unwrap(), "first");
+        write_atomic(&path, |w| {
+            for i in 0..1000 {
+                write!(w, "{i} ")?;
+            }
+            Ok(())
+        })
+        .unwrap();
+        assert!(fs::read_to_string(&path).unwrap().ends_with("998 999 "));
+        assert_eq!(entries(&dir), ["out.txt"]);
+        fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn failure_mid_write_leaves_no_file_and_no_temp_file() {
+        let dir = temp_dir("fail");
+        let path = dir.join("out.json");
+        let e = write_atomic(&path, |w| {
+            w.write_all(b"half of it")?;
+            Err(io::Error::other("disk on fire"))
+        })
+        .unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            format!("cannot write {}: disk on fire", path.display())
+        );
+        assert!(entries(&dir).is_empty());
+        fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn failure_keeps_the_old_target() {
+        let dir = temp_dir("keep");
+        let path = dir.join("out.txt");
+        fs::write(&path, "old").unwrap();
+        let _ = write_atomic(&path, |w| {
+            w.write_all(&[b'x'; 100_000])?;
+            Err(io::Error::other("stop"))
+        })
+        .unwrap_err();
+        assert_eq!(fs::read_to_string(&path).unwrap(), "old");
+        assert_eq!(entries(&dir), ["out.txt"]);
+        fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn panic_in_the_closure_removes_the_temp_file() {
+        let dir = temp_dir("panic");
+        let path = dir.join("out.txt");
+        let result = std::panic::catch_unwind(|| {
+            let _ = write_atomic(&path, |w| {
+                w.write_all(b"x")?;
+                panic!("writer bug")
+            });
+        });
+        assert!(result.is_err());
+        assert!(entries(&dir).is_empty());
+        fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn missing_directory_names_the_path() {
+        let dir = temp_dir("missing");
+        let path = dir.join("no/such/dir/out.txt");
+        let e = write_atomic(&path, |w| w.write_all(b"x")).unwrap_err();
+        let Error::Write { path: named, .. } = &e else {
+            panic!("{e:?}");
+        };
+        assert_eq!(named, &path.display().to_string());
+        assert!(e
+            .to_string()
+            .starts_with(&format!("cannot write {}: ", path.display())));
+        fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn directory_as_target_fails_and_cleans_up() {
+        let dir = temp_dir("isdir");
+        let target = dir.join("sub");
+        fs::create_dir(&target).unwrap();
+        fs::write(target.join("keep"), "k").unwrap();
+        assert!(write_atomic(&target, |w| w.write_all(b"x")).is_err());
+        assert_eq!(entries(&dir), ["sub"]);
+        fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn path_without_file_name_is_an_error() {
+        let e = write_atomic(Path::new("/"), |w| w.write_all(b"x")).unwrap_err();
+        assert!(matches!(e, Error::Write { .. }), "{e:?}");
+    }
+}
