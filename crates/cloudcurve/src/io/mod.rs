@@ -27,6 +27,7 @@
 //! # Ok::<(), cloudcurve::Error>(())
 //! ```
 
+pub mod result_json;
 mod atomic_write;
 mod error;
 mod lines;
