@@ -78,10 +78,12 @@ impl Envelope {
         }
     }
 
-    /// Cholesky factor `L` with `A = L Lᵀ`, in the same envelope; `None` when the matrix is
-    /// not (numerically) positive definite.
-    pub(crate) fn cholesky(mut self) -> Option<Envelope> {
+    /// Cholesky factor `L` with `A = L Lᵀ`, in the same envelope, and the smallest pivot
+    /// relative to its diagonal entry (`l_ii² / a_ii`, a cheap conditioning indicator); `None`
+    /// when the matrix is not (numerically) positive definite.
+    pub(crate) fn cholesky(mut self) -> Option<(Envelope, Real)> {
         let n = self.len();
+        let mut min_ratio: Real = 1.0;
         for i in 0..n {
             let fi = self.first[i];
             for j in fi..=i {
@@ -97,6 +99,7 @@ impl Envelope {
                     if !(s.is_finite() && s > PIVOT_TOLERANCE * orig && s > 0.0) {
                         return None;
                     }
+                    min_ratio = min_ratio.min(s / orig);
                     self.data[ri + i - fi] = s.sqrt();
                 } else {
                     let ljj = self.data[rj + j - fj];
@@ -104,7 +107,7 @@ impl Envelope {
                 }
             }
         }
-        Some(self)
+        Some((self, min_ratio))
     }
 
     /// Solves `L Lᵀ x = b` in place, for `self` a factor from [`Envelope::cholesky`]; the
@@ -213,7 +216,8 @@ mod tests {
                     s
                 })
                 .collect();
-            let l = a.cholesky().expect("positive definite");
+            let (l, ratio) = a.cholesky().expect("positive definite");
+            assert!(ratio > 0.0 && ratio <= 1.0);
             l.solve_factored(&mut b);
             for (got, want) in b.iter().zip(&x) {
                 assert!((got[0] - want[0]).abs() < 1e-9 && (got[1] - want[1]).abs() < 1e-9);

@@ -3,10 +3,14 @@
 use super::banded::Envelope;
 use super::basis::{basis_funs, find_span};
 use super::evaluate::Projector;
-use super::knots::{averaging_knots_open, chord_parameters, periodic_knots};
+use super::knots::{averaging_knots_open, chord_parameters, periodic_knots, resampled_knots_open};
 use super::BSpline;
 use crate::error::{Error, Result};
 use crate::point::{add_scaled, dist, scale, sub, validate_finite, Point, Real};
+
+/// Smallest relative Cholesky pivot accepted from the averaging knots of P&T eq. (9.68)
+/// before the open fit falls back to [`resampled_knots_open`] (a condition number of ~1e8).
+const MIN_PIVOT: Real = 1e-8;
 
 /// Consecutive points closer than this share of the cloud's radius count as repeated.
 const REPEAT_EPS: Real = 1e-12;
@@ -35,9 +39,9 @@ pub struct FitParams {
     /// `λ · (tr NᵀN / tr DᵀD) · Σ |P_{i−1} − 2P_i + P_{i+1}|²`, added to the least-squares
     /// objective; the trace ratio makes `λ` independent of the number of points and control
     /// points (the fit runs in normalised coordinates, so also of units). Default `0` (the
-    /// plain fit of P&T). A tiny value such as `1e-6` keeps a fit with nearly as many control
-    /// points as data fair on noisy points; it no longer interpolates, and end points of an
-    /// open curve are still interpolated. Not in the paper.
+    /// plain fit of P&T). Around `1e-6` it is negligible, `1e-2`–`1e-1` damps the wiggles of a
+    /// fit with nearly as many control points as noisy data, and `1` flattens visibly. The fit
+    /// then no longer interpolates; end points of an open curve still are. Not in the paper.
     pub smoothing: Real,
 }
 
@@ -161,7 +165,9 @@ pub fn fit<const D: usize>(points: &[Point<D>], params: &FitParams) -> Result<Fi
         .iter()
         .fold([0.0; D], |acc, q| add_scaled(&acc, q, inv));
     let radius = points.iter().map(|q| dist(q, &centre)).fold(0.0, Real::max);
-    if !(radius > 0.0 && radius.is_finite()) {
+    let magnitude = centre.iter().fold(0.0, |m: Real, c| m.max(c.abs()));
+    let coincide = points.iter().all(|q| q == &points[0]);
+    if coincide || !(radius > 4.0 * Real::EPSILON * magnitude && radius.is_finite()) {
         return Err(Error::Degenerate {
             points: points.len(),
         });
@@ -328,8 +334,20 @@ impl<const D: usize> Problem<'_, D> {
             let t = periodic_knots(self.ubar, n, self.p);
             solve_closed(self.distinct, self.ubar, &t, self.p, n, self.smoothing)?
         } else {
+            // P&T's averaging first; when n approaches m its clamped end spans crowd and the
+            // normal equations lose conditioning, so fall back to averaging resampled
+            // parameters, which stays well conditioned up to interpolation.
             let t = averaging_knots_open(self.ubar, n, self.p);
-            solve_open(self.distinct, self.ubar, &t, self.p, self.smoothing)?
+            match solve_open(self.distinct, self.ubar, &t, self.p, self.smoothing) {
+                Ok((c, pivot)) if pivot >= MIN_PIVOT => c,
+                first => {
+                    let t = resampled_knots_open(self.ubar, n, self.p);
+                    match solve_open(self.distinct, self.ubar, &t, self.p, self.smoothing) {
+                        Ok((c, _)) => c,
+                        Err(e) => first.map_err(|_| e)?.0,
+                    }
+                }
+            }
         };
         let errors = measure(&curve, self.all);
         Ok(Trial { n, curve, errors })
@@ -454,17 +472,19 @@ fn trace_dtd(rows: &[[usize; 3]], unknown: impl Fn(usize) -> Option<usize>) -> R
         .sum()
 }
 
-/// The open fit with end interpolation on a given clamped knot vector (P&T eqs. 9.63–9.67).
+/// The open fit with end interpolation on a given clamped knot vector (P&T eqs. 9.63–9.67),
+/// and the smallest relative Cholesky pivot of its normal equations.
 pub(crate) fn solve_open<const D: usize>(
     q: &[Point<D>],
     ubar: &[Real],
     t: &[Real],
     p: usize,
     smoothing: Real,
-) -> Result<BSpline<D>> {
+) -> Result<(BSpline<D>, Real)> {
     let n = t.len() - p - 1;
     let m = q.len();
     let mut cps = vec![[0.0; D]; n];
+    let mut min_pivot = 1.0;
     cps[0] = q[0];
     cps[n - 1] = q[m - 1];
     if n > 2 {
@@ -505,15 +525,16 @@ pub(crate) fn solve_open<const D: usize>(
             let fixed = |i: usize| cps[i];
             add_smoothing(&mut a, &mut rhs, &rows, lambda, unknown, fixed);
         }
-        let l = a.cholesky().ok_or_else(|| {
+        let (l, ratio) = a.cholesky().ok_or_else(|| {
             Error::Fit(format!(
                 "singular normal equations for {n} control points of degree {p} and {m} points"
             ))
         })?;
+        min_pivot = ratio;
         l.solve_factored(&mut rhs);
         cps[1..n - 1].copy_from_slice(&rhs);
     }
-    BSpline::new(p, t.to_vec(), cps, false)
+    Ok((BSpline::new(p, t.to_vec(), cps, false)?, min_pivot))
 }
 
 /// The periodic fit on a given wrapped periodic knot vector with `nu` distinct control points.
@@ -560,7 +581,7 @@ pub(crate) fn solve_closed<const D: usize>(
         let lambda = smoothing_weight(smoothing, trace, trace_dtd(&rows, unknown));
         add_smoothing(&mut a, &mut rhs, &rows, lambda, unknown, |_| [0.0; D]);
     }
-    let l = a.cholesky().ok_or_else(|| {
+    let (l, _) = a.cholesky().ok_or_else(|| {
         Error::Fit(format!(
             "singular periodic normal equations for {nu} control points of degree {p} and {} points",
             q.len()
@@ -570,4 +591,573 @@ pub(crate) fn solve_closed<const D: usize>(
     let mut cps = rhs;
     cps.extend_from_within(0..p);
     BSpline::new(p, t.to_vec(), cps, true)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::point::{dot, norm};
+    use crate::rng::Rng;
+
+    fn sine(m: usize) -> Vec<Point<2>> {
+        (0..m)
+            .map(|i| {
+                let x = 6.0 * (i as Real / (m - 1) as Real).powf(1.2);
+                [x, x.sin()]
+            })
+            .collect()
+    }
+
+    fn noisy_circle(m: usize, sigma: Real, seed: u64) -> Vec<Point<2>> {
+        let mut rng = Rng::new(seed);
+        (0..m)
+            .map(|i| {
+                let a = std::f64::consts::TAU * i as Real / m as Real;
+                let r = 1.0 + sigma * rng.normal();
+                [r * a.cos(), r * a.sin()]
+            })
+            .collect()
+    }
+
+    fn max_sample_gap<const D: usize>(
+        a: &BSpline<D>,
+        b: &BSpline<D>,
+        map: impl Fn(&Point<D>) -> Point<D>,
+    ) -> Real {
+        a.sample(501)
+            .iter()
+            .zip(b.sample(501))
+            .map(|(x, y)| dist(&map(x), &y))
+            .fold(0.0, Real::max)
+    }
+
+    #[test]
+    fn fit_rejects_degree_zero() {
+        let e = fit(&sine(10), &FitParams::default().with_degree(0)).unwrap_err();
+        assert!(matches!(e, Error::InvalidParameter { name: "degree", .. }));
+    }
+
+    #[test]
+    fn fit_rejects_too_few_points() {
+        let p = FitParams::default();
+        let e = fit::<2>(&[], &p).unwrap_err();
+        assert!(matches!(
+            e,
+            Error::TooFewPoints {
+                needed: 2,
+                got: 0,
+                ..
+            }
+        ));
+        let e = fit(&[[1.0, 2.0]], &p).unwrap_err();
+        assert!(matches!(
+            e,
+            Error::TooFewPoints {
+                needed: 2,
+                got: 1,
+                ..
+            }
+        ));
+        let e = fit(&[[0.0, 0.0], [1.0, 0.0]], &p.clone().with_closed(true)).unwrap_err();
+        assert!(matches!(
+            e,
+            Error::TooFewPoints {
+                needed: 3,
+                got: 2,
+                ..
+            }
+        ));
+        // Three points of which two repeat: two distinct points cannot close a loop.
+        let e = fit(&[[0.0, 0.0], [1.0, 0.0], [1.0, 0.0]], &p.with_closed(true)).unwrap_err();
+        assert!(matches!(
+            e,
+            Error::TooFewPoints {
+                needed: 3,
+                got: 2,
+                ..
+            }
+        ));
+    }
+
+    #[test]
+    fn fit_rejects_non_finite_points_and_parameters() {
+        let p = FitParams::default();
+        let e = fit(&[[0.0, 0.0], [Real::NAN, 1.0]], &p).unwrap_err();
+        assert!(matches!(
+            e,
+            Error::NonFinite {
+                index: 1,
+                axis: 0,
+                ..
+            }
+        ));
+        let e = fit(&sine(10), &p.clone().with_tolerance(-1.0)).unwrap_err();
+        assert!(matches!(
+            e,
+            Error::InvalidParameter {
+                name: "tolerance",
+                ..
+            }
+        ));
+        let e = fit(&sine(10), &p.clone().with_smoothing(Real::NAN)).unwrap_err();
+        assert!(matches!(
+            e,
+            Error::InvalidParameter {
+                name: "smoothing",
+                ..
+            }
+        ));
+    }
+
+    #[test]
+    fn fit_of_coincident_points_is_degenerate() {
+        let e = fit(&[[3.0, 4.0]; 5], &FitParams::default()).unwrap_err();
+        assert!(matches!(e, Error::Degenerate { points: 5 }));
+    }
+
+    #[test]
+    fn fit_rejects_control_point_counts_out_of_range() {
+        let pts = sine(10);
+        for n in [0, 2, 11] {
+            let e = fit(&pts, &FitParams::default().with_control_points(Some(n))).unwrap_err();
+            assert!(
+                matches!(
+                    e,
+                    Error::InvalidParameter {
+                        name: "control-points",
+                        ..
+                    }
+                ),
+                "n={n}"
+            );
+        }
+        let e = fit(&pts, &FitParams::default().with_max_control_points(Some(2))).unwrap_err();
+        assert!(matches!(
+            e,
+            Error::InvalidParameter {
+                name: "max-control-points",
+                ..
+            }
+        ));
+    }
+
+    #[test]
+    fn fit_two_points_is_a_line_segment_of_lowered_degree() {
+        let pts = [[1.0, 2.0, 3.0], [4.0, 6.0, 3.0]];
+        let f = fit(&pts, &FitParams::default()).unwrap();
+        assert_eq!(f.curve.degree(), 1);
+        assert_eq!(f.curve.control_points(), &pts);
+        assert_eq!(f.curve.evaluate(0.5), [2.5, 4.0, 3.0]);
+        assert_eq!(f.parameters, vec![0.0, 1.0]);
+        assert!(f.max_error < 1e-15 && f.tolerance_met);
+    }
+
+    #[test]
+    fn fit_three_closed_points_interpolates_a_smooth_loop() {
+        let pts = [[0.0, 0.0], [2.0, 0.0], [1.0, 1.5]];
+        let f = fit(&pts, &FitParams::default().with_closed(true)).unwrap();
+        assert_eq!(f.curve.degree(), 2);
+        assert_eq!(f.control_points, 3);
+        assert_eq!(f.curve.control_points().len(), 5);
+        assert!(f.max_error < 1e-12, "{}", f.max_error);
+    }
+
+    #[test]
+    fn fit_merges_repeated_consecutive_points() {
+        let mut pts = sine(30);
+        pts.insert(10, pts[10]);
+        pts.insert(10, pts[10]);
+        pts.push(pts[pts.len() - 1]);
+        let f = fit(&pts, &FitParams::default().with_tolerance(1e-3)).unwrap();
+        assert_eq!(f.parameters.len(), pts.len());
+        assert_eq!(f.parameters[10], f.parameters[12]);
+        assert!(f.parameters.iter().all(|u| u.is_finite()));
+        assert!(f.parameters.windows(2).all(|w| w[0] <= w[1]));
+        assert!(f.tolerance_met);
+        assert_eq!(f.curve.evaluate(1.0), pts[pts.len() - 1]);
+    }
+
+    #[test]
+    fn closed_fit_drops_a_repeated_first_point() {
+        let mut pts = noisy_circle(40, 0.0, 1);
+        let f1 = fit(&pts, &FitParams::default().with_closed(true)).unwrap();
+        pts.push(pts[0]);
+        let f2 = fit(&pts, &FitParams::default().with_closed(true)).unwrap();
+        assert_eq!(f2.parameters[40], 0.0);
+        assert_eq!(f1.control_points, f2.control_points);
+        assert!(max_sample_gap(&f1.curve, &f2.curve, |x| *x) < 1e-3);
+    }
+
+    #[test]
+    fn straight_line_of_collinear_points_is_straight() {
+        let (a, d) = ([3.0, -1.0, 2.0], [0.6, 0.0, 0.8]);
+        let pts: Vec<Point<3>> = (0..100)
+            .map(|i| add_scaled(&a, &d, 5.0 * (i as Real / 99.0).powi(2)))
+            .collect();
+        let f = fit(&pts, &FitParams::default().with_tolerance(1e-9)).unwrap();
+        assert!(f.max_error < 1e-12, "{}", f.max_error);
+        for s in f.curve.sample(1000) {
+            let v = sub(&s, &a);
+            let off = norm(&sub(&v, &scale(&d, dot(&v, &d))));
+            assert!(off < 1e-12, "{off}");
+        }
+        assert_eq!(f.control_points, 3);
+    }
+
+    #[test]
+    fn least_squares_recovers_a_known_open_bspline() {
+        let mut rng = Rng::new(21);
+        let (p, n) = (2, 9);
+        let ubar: Vec<Real> = {
+            let mut v: Vec<Real> = (0..60).map(|_| rng.uniform()).collect();
+            v.push(0.0);
+            v.push(1.0);
+            v.sort_by(Real::total_cmp);
+            v
+        };
+        let t = averaging_knots_open(&ubar, n, p);
+        let cps: Vec<Point<2>> = (0..n).map(|_| [rng.normal(), rng.normal()]).collect();
+        let truth = BSpline::new(p, t.clone(), cps.clone(), false).unwrap();
+        let q: Vec<Point<2>> = ubar.iter().map(|&u| truth.evaluate(u)).collect();
+        let (got, _) = solve_open(&q, &ubar, &t, p, 0.0).unwrap();
+        for (g, c) in got.control_points().iter().zip(&cps) {
+            assert!(dist(g, c) < 1e-10);
+        }
+    }
+
+    #[test]
+    fn least_squares_recovers_a_known_periodic_bspline() {
+        let mut rng = Rng::new(22);
+        for p in 1..=3 {
+            let nu = 8;
+            let ubar: Vec<Real> = {
+                let mut v: Vec<Real> = (0..49).map(|_| rng.uniform() * 0.999).collect();
+                v.push(0.0);
+                v.sort_by(Real::total_cmp);
+                v
+            };
+            let t = periodic_knots(&ubar, nu, p);
+            let mut cps: Vec<Point<3>> = (0..nu)
+                .map(|_| [rng.normal(), rng.normal(), rng.normal()])
+                .collect();
+            cps.extend_from_within(0..p);
+            let truth = BSpline::new(p, t.clone(), cps.clone(), true).unwrap();
+            let q: Vec<Point<3>> = ubar.iter().map(|&u| truth.evaluate(u)).collect();
+            let got = solve_closed(&q, &ubar, &t, p, nu, 0.0).unwrap();
+            for (g, c) in got.control_points().iter().zip(&cps) {
+                assert!(dist(g, c) < 1e-10, "p={p}");
+            }
+        }
+    }
+
+    #[test]
+    fn parabola_is_recovered_to_the_tolerance() {
+        let pts: Vec<Point<2>> = (0..80)
+            .map(|i| {
+                let x = -1.0 + 2.0 * (i as Real / 79.0).powf(1.5);
+                [x, x * x]
+            })
+            .collect();
+        // At the data the tolerance is met; between the data the distance to the parabola
+        // is of the same order (chord-length parameters are not the parabola's own, so the fit
+        // cannot be exact; see `least_squares_recovers_*` for the exact-recovery checks).
+        for tol in [1e-3, 1e-5] {
+            let f = fit(&pts, &FitParams::default().with_tolerance(tol)).unwrap();
+            assert!(f.tolerance_met && f.max_error <= tol);
+            let worst = f
+                .curve
+                .sample(4000)
+                .iter()
+                .map(|s| (s[1] - s[0] * s[0]).abs() / (1.0 + 4.0 * s[0] * s[0]).sqrt())
+                .fold(0.0, Real::max);
+            assert!(worst < 2.0 * tol, "tol={tol} worst={worst}");
+        }
+    }
+
+    #[test]
+    fn open_fit_interpolates_its_end_points_exactly() {
+        let mut rng = Rng::new(23);
+        let pts: Vec<Point<2>> = sine(50)
+            .iter()
+            .map(|q| [q[0] + 1e6 + 0.01 * rng.normal(), q[1] + 0.01 * rng.normal()])
+            .collect();
+        for n in [3, 5, 12, 50] {
+            let f = fit(&pts, &FitParams::default().with_control_points(Some(n))).unwrap();
+            let (a, b) = f.curve.domain();
+            assert_eq!(f.curve.evaluate(a), pts[0]);
+            assert_eq!(f.curve.evaluate(b), pts[49]);
+        }
+    }
+
+    #[test]
+    fn closed_fit_of_noisy_circle_is_within_noise_and_seam_continuous() {
+        let sigma = 0.01;
+        let pts = noisy_circle(300, sigma, 24);
+        let f = fit(
+            &pts,
+            &FitParams::default()
+                .with_closed(true)
+                .with_tolerance(4.0 * sigma),
+        )
+        .unwrap();
+        assert!(f.tolerance_met, "{}", f.max_error);
+        assert!(f.rms_error < 1.5 * sigma, "{}", f.rms_error);
+        for s in f.curve.sample(1000) {
+            assert!((norm(&s) - 1.0).abs() < 2.0 * sigma, "{s:?}");
+        }
+        let c = &f.curve;
+        let (a, b) = c.domain();
+        assert!(dist(&c.evaluate(a), &c.evaluate(b)) < 1e-12);
+        assert!(dist(&c.derivative(a, 1), &c.derivative(b, 1)) < 1e-9);
+        let s = c.sample(10);
+        assert_eq!(s[0], s[9]);
+    }
+
+    #[test]
+    fn closed_fit_of_exact_circle_is_accurate() {
+        let pts = noisy_circle(120, 0.0, 0);
+        for p in 1..=4 {
+            let tol = if p == 1 { 1e-3 } else { 1e-5 };
+            let params = FitParams::default()
+                .with_closed(true)
+                .with_degree(p)
+                .with_tolerance(tol);
+            let f = fit(&pts, &params).unwrap();
+            assert!(f.tolerance_met, "p={p} {}", f.max_error);
+            assert_eq!(f.curve.control_points().len(), f.control_points + p);
+            if p >= 2 {
+                let worst = f
+                    .curve
+                    .sample(3000)
+                    .iter()
+                    .map(|s| (norm(s) - 1.0).abs())
+                    .fold(0.0, Real::max);
+                assert!(worst < 3.0 * tol, "p={p} {worst}");
+                let (a, b) = f.curve.domain();
+                for k in 1..p {
+                    let (da, db) = (f.curve.derivative(a, k), f.curve.derivative(b, k));
+                    assert!(dist(&da, &db) < 1e-8 * (1.0 + norm(&da)), "p={p} order {k}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn automatic_count_increases_as_tolerance_decreases_and_meets_it() {
+        let pts = sine(200);
+        let mut last = 0;
+        let mut counts = Vec::new();
+        for tol in [1e-1, 1e-2, 1e-3, 1e-4, 1e-5, 1e-6] {
+            let f = fit(&pts, &FitParams::default().with_tolerance(tol)).unwrap();
+            assert!(f.tolerance_met && f.max_error <= tol, "tol={tol}");
+            assert!(f.control_points >= last, "tol={tol}");
+            last = f.control_points;
+            counts.push(f.control_points);
+            // Smallest: one fewer does not meet it (the search bisects to the boundary), and
+            // fixing the count reproduces the automatic fit.
+            if f.control_points > 3 {
+                let fixed = FitParams::default().with_tolerance(tol);
+                let g = fit(&pts, &fixed.clone().with_control_points(Some(last - 1))).unwrap();
+                assert!(!g.tolerance_met && g.max_error > tol, "tol={tol}");
+                let h = fit(&pts, &fixed.with_control_points(Some(last))).unwrap();
+                assert_eq!(h, f);
+            }
+        }
+        assert!(counts[0] < counts[counts.len() - 1], "{counts:?}");
+    }
+}
+
+#[cfg(test)]
+mod more_tests {
+    use super::*;
+    use crate::rng::Rng;
+
+    fn wiggle(m: usize, seed: u64) -> Vec<Point<2>> {
+        let mut rng = Rng::new(seed);
+        (0..m)
+            .map(|i| {
+                let x = i as Real / (m - 1) as Real;
+                [x, (5.0 * x).sin() + 0.02 * rng.normal()]
+            })
+            .collect()
+    }
+
+    fn samples_gap<const D: usize>(
+        a: &BSpline<D>,
+        b: &BSpline<D>,
+        map: impl Fn(&Point<D>) -> Point<D>,
+    ) -> Real {
+        a.sample(401)
+            .iter()
+            .zip(b.sample(401))
+            .map(|(x, y)| dist(&map(x), &y))
+            .fold(0.0, Real::max)
+    }
+
+    #[test]
+    fn unreachable_tolerance_returns_best_count_unmet() {
+        let pts = wiggle(60, 31);
+        let params = FitParams::default()
+            .with_tolerance(1e-9)
+            .with_max_control_points(Some(10));
+        let f = fit(&pts, &params).unwrap();
+        assert!(!f.tolerance_met);
+        assert!(f.control_points <= 10);
+        for n in 3..=10 {
+            let g = fit(&pts, &params.clone().with_control_points(Some(n))).unwrap();
+            assert!(g.max_error >= f.max_error || n > 10);
+        }
+    }
+
+    #[test]
+    fn tolerance_zero_goes_to_interpolation() {
+        let pts = wiggle(25, 32);
+        let f = fit(&pts, &FitParams::default().with_tolerance(0.0)).unwrap();
+        assert_eq!(f.control_points, 25);
+        assert!(f.max_error < 1e-10, "{}", f.max_error);
+    }
+
+    #[test]
+    fn fixed_count_is_used_open_and_closed() {
+        let pts = wiggle(40, 33);
+        let f = fit(&pts, &FitParams::default().with_control_points(Some(7))).unwrap();
+        assert_eq!((f.control_points, f.curve.control_points().len()), (7, 7));
+        assert_eq!(f.curve.knots().len(), 10);
+        let f = fit(
+            &pts,
+            &FitParams::default()
+                .with_closed(true)
+                .with_degree(3)
+                .with_control_points(Some(7)),
+        )
+        .unwrap();
+        assert_eq!((f.control_points, f.curve.control_points().len()), (7, 10));
+        assert_eq!(f.curve.knots().len(), 14);
+    }
+
+    #[test]
+    fn translating_by_1e6_translates_the_curve() {
+        let pts = wiggle(80, 34);
+        let off = [1e6, -1e6];
+        let moved: Vec<Point<2>> = pts.iter().map(|q| add_scaled(q, &off, 1.0)).collect();
+        for closed in [false, true] {
+            let params = FitParams::default()
+                .with_tolerance(0.05)
+                .with_closed(closed);
+            let f = fit(&pts, &params).unwrap();
+            let g = fit(&moved, &params).unwrap();
+            assert_eq!(f.control_points, g.control_points);
+            let gap = samples_gap(&f.curve, &g.curve, |x| add_scaled(x, &off, 1.0));
+            assert!(gap < 1e-8, "closed={closed} gap={gap}");
+            assert!((f.max_error - g.max_error).abs() < 1e-8);
+        }
+    }
+
+    #[test]
+    fn scaling_by_1e_3_scales_the_curve() {
+        let pts = wiggle(80, 35);
+        let s = 1e-3;
+        let small: Vec<Point<2>> = pts.iter().map(|q| scale(q, s)).collect();
+        for closed in [false, true] {
+            let params = FitParams::default()
+                .with_tolerance(0.05)
+                .with_closed(closed);
+            let f = fit(&pts, &params).unwrap();
+            let g = fit(&small, &params.clone().with_tolerance(0.05 * s)).unwrap();
+            assert_eq!(f.control_points, g.control_points);
+            let gap = samples_gap(&f.curve, &g.curve, |x| scale(x, s));
+            assert!(gap < 1e-14, "closed={closed} gap={gap}");
+            assert!((f.max_error * s - g.max_error).abs() < 1e-15);
+        }
+        // A tiny cloud far away: 1e-6 across at 1e6.
+        let tiny: Vec<Point<2>> = pts
+            .iter()
+            .map(|q| [1e6 + 1e-6 * q[0], 1e-6 * q[1]])
+            .collect();
+        let g = fit(&tiny, &FitParams::default().with_tolerance(0.05e-6)).unwrap();
+        assert!(g.tolerance_met, "{}", g.max_error);
+    }
+
+    #[test]
+    fn fit_3d_helix_and_4d_curve() {
+        let helix: Vec<Point<3>> = (0..150)
+            .map(|i| {
+                let a = 0.1 * i as Real;
+                [a.cos(), a.sin(), 0.1 * a]
+            })
+            .collect();
+        let f = fit(&helix, &FitParams::default().with_tolerance(1e-4)).unwrap();
+        assert!(f.tolerance_met && f.max_error <= 1e-4);
+        let c4: Vec<Point<4>> = (0..60)
+            .map(|i| {
+                let a = 0.1 * i as Real;
+                [a, a * a, a.sin(), a.cos()]
+            })
+            .collect();
+        let f = fit(
+            &c4,
+            &FitParams::default().with_tolerance(1e-4).with_degree(3),
+        )
+        .unwrap();
+        assert!(f.tolerance_met && f.max_error <= 1e-4);
+        assert_eq!(f.curve.evaluate(0.0), c4[0]);
+    }
+
+    #[test]
+    fn smoothing_makes_an_interpolating_fit_fairer() {
+        let pts = wiggle(60, 36);
+        let energy = |c: &BSpline<2>| -> Real {
+            c.control_points()
+                .windows(3)
+                .map(|w| {
+                    let d = add_scaled(&add_scaled(&w[0], &w[1], -2.0), &w[2], 1.0);
+                    d[0] * d[0] + d[1] * d[1]
+                })
+                .sum()
+        };
+        for closed in [false, true] {
+            let base = FitParams::default()
+                .with_closed(closed)
+                .with_control_points(Some(60));
+            let raw = fit(&pts, &base).unwrap();
+            let smooth = fit(&pts, &base.clone().with_smoothing(0.1)).unwrap();
+            assert!(
+                energy(&smooth.curve) < 0.5 * energy(&raw.curve),
+                "closed={closed}"
+            );
+            assert!(
+                smooth.max_error < 0.1,
+                "closed={closed} {}",
+                smooth.max_error
+            );
+            if !closed {
+                assert_eq!(smooth.curve.evaluate(0.0), pts[0]);
+            }
+        }
+    }
+
+    #[test]
+    fn fit_with_nearly_as_many_control_points_as_points_stays_well_conditioned() {
+        // P&T's averaging knots alone make these normal equations numerically singular.
+        let pts: Vec<Point<2>> = (0..200)
+            .map(|i| {
+                let x = 6.0 * (i as Real / 199.0).powf(1.2);
+                [x, x.sin()]
+            })
+            .collect();
+        for (p, n) in [(2, 190), (2, 199), (3, 198), (4, 197)] {
+            let params = FitParams::default()
+                .with_degree(p)
+                .with_control_points(Some(n));
+            let f = fit(&pts, &params).unwrap();
+            assert!(f.max_error < 1e-8, "p={p} n={n} {}", f.max_error);
+        }
+    }
+
+    #[test]
+    fn fit_is_deterministic() {
+        let pts = wiggle(70, 37);
+        let params = FitParams::default().with_tolerance(0.03);
+        assert_eq!(fit(&pts, &params).unwrap(), fit(&pts, &params).unwrap());
+    }
 }

@@ -60,6 +60,33 @@ pub(crate) fn averaging_knots_open(ubar: &[Real], n: usize, p: usize) -> Vec<Rea
     t
 }
 
+/// The clamped knot vector of `n` control points of degree `p` by averaging *resampled*
+/// parameters: `n` values `v_i` interpolated from `ū` at evenly spaced fractional indices
+/// `i (m − 1) / (n − 1)`, then the interior knots `u_{p+j} = (v_j + … + v_{j+p−1}) / p` of
+/// P&T eq. (9.8), as if interpolating at the `v_i`. For `n = m` this is eq. (9.8) itself.
+///
+/// *Not in P&T.* Used by the fit when the knots of eqs. (9.68)–(9.69) make the normal
+/// equations ill-conditioned: for `n` close to `m` the first and last interior knots of (9.68)
+/// come to lie almost on `ū_0` and `ū_m`, so the basis functions next to the ends are nearly
+/// zero at every parameter. Here every basis function keeps a parameter near its peak.
+pub(crate) fn resampled_knots_open(ubar: &[Real], n: usize, p: usize) -> Vec<Real> {
+    let m = ubar.len();
+    let v: Vec<Real> = (0..n)
+        .map(|i| {
+            let x = (i * (m - 1)) as Real / (n - 1) as Real;
+            let k = (x.floor() as usize).min(m - 2);
+            let a = x - k as Real;
+            (1.0 - a) * ubar[k] + a * ubar[k + 1]
+        })
+        .collect();
+    let mut t = vec![0.0; p + 1];
+    for j in 1..n - p {
+        t.push(v[j..j + p].iter().sum::<Real>() / p as Real);
+    }
+    t.extend(std::iter::repeat_n(1.0, p + 1));
+    t
+}
+
 /// Parameter at a fractional position `x` of the periodic parameter sequence
 /// (`ū_{k+m} = ū_k + 1`), linearly interpolated.
 fn periodic_param(ubar: &[Real], x: Real) -> Real {
@@ -83,7 +110,7 @@ fn periodic_param(ubar: &[Real], x: Real) -> Real {
 /// periodic interpolation). `τ_0 ∈ (−1, 0]`, so every `ū_k ∈ [0, 1)` lies in the domain.
 pub(crate) fn periodic_knots(ubar: &[Real], nu: usize, p: usize) -> Vec<Real> {
     let m = ubar.len();
-    let shift = if p % 2 == 0 { 0.5 } else { 0.0 };
+    let shift = if p.is_multiple_of(2) { 0.5 } else { 0.0 };
     let taus: Vec<Real> = (0..nu)
         .map(|j| periodic_param(ubar, (j * m) as Real / nu as Real - shift))
         .collect();

@@ -188,3 +188,86 @@ impl<const D: usize> BSpline<D> {
         (self.knots[p], self.knots[self.knots.len() - 1 - p])
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn invalid_name<const D: usize>(r: Result<BSpline<D>>) -> &'static str {
+        match r {
+            Err(Error::InvalidParameter { name, .. }) => name,
+            other => panic!("expected InvalidParameter, got {other:?}"),
+        }
+    }
+
+    #[test]
+    fn new_rejects_degree_zero_and_too_few_control_points() {
+        assert_eq!(
+            invalid_name(BSpline::<2>::new(0, vec![0.0, 1.0], vec![[0.0; 2]], false)),
+            "degree"
+        );
+        let r = BSpline::<2>::new(2, vec![0.0, 0.0, 0.0, 1.0, 1.0], vec![[0.0; 2]; 2], false);
+        assert_eq!(invalid_name(r), "control-points");
+    }
+
+    #[test]
+    fn new_rejects_bad_knots() {
+        let cps = vec![[0.0, 0.0], [1.0, 1.0], [2.0, 0.0]];
+        let r = BSpline::new(2, vec![0.0, 0.0, 0.0, 1.0, 1.0], cps.clone(), false);
+        assert_eq!(invalid_name(r), "knots");
+        let r = BSpline::new(2, vec![0.0, 0.0, 0.5, 0.2, 1.0, 1.0], cps.clone(), false);
+        assert_eq!(invalid_name(r), "knots");
+        let r = BSpline::new(
+            2,
+            vec![0.0, 0.0, 0.0, Real::NAN, 1.0, 1.0],
+            cps.clone(),
+            false,
+        );
+        assert_eq!(invalid_name(r), "knots");
+        let r = BSpline::new(2, vec![1.0; 6], cps.clone(), false);
+        assert_eq!(invalid_name(r), "knots");
+        let r = BSpline::new(
+            2,
+            vec![0.0, 0.0, 0.0, 1.0, 1.0, 1.0],
+            vec![[0.0, Real::INFINITY]; 3],
+            false,
+        );
+        assert_eq!(invalid_name(r), "control-points");
+        let c = BSpline::new(2, vec![0.0, 0.0, 0.0, 1.0, 1.0, 1.0], cps, false).unwrap();
+        assert_eq!(c.domain(), (0.0, 1.0));
+        assert_eq!((c.degree(), c.is_closed(), c.knots().len()), (2, false, 6));
+    }
+
+    #[test]
+    fn new_checks_the_closed_representation() {
+        let t: Vec<Real> = (0..9).map(|i| i as Real - 2.0).collect();
+        let mut cps = vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
+        // Not wrapped.
+        let r = BSpline::new(
+            2,
+            t.clone(),
+            [cps.clone(), vec![[5.0, 5.0], [6.0, 6.0]]].concat(),
+            true,
+        );
+        assert_eq!(invalid_name(r), "control-points");
+        cps.extend_from_within(0..2);
+        // Non-periodic knot intervals.
+        let mut bad = t.clone();
+        bad[8] = 7.0;
+        assert_eq!(
+            invalid_name(BSpline::new(2, bad, cps.clone(), true)),
+            "knots"
+        );
+        let c = BSpline::new(2, t, cps, true).unwrap();
+        assert_eq!(c.domain(), (0.0, 4.0));
+        // Too few distinct control points for a closed curve of degree 2.
+        let t: Vec<Real> = (0..7).map(|i| i as Real).collect();
+        let r = BSpline::new(
+            2,
+            t,
+            vec![[0.0, 0.0], [1.0, 0.0], [0.0, 0.0], [1.0, 0.0]],
+            true,
+        );
+        assert_eq!(invalid_name(r), "control-points");
+    }
+}
