@@ -2,7 +2,7 @@
 
 use super::basis::{ders_basis_funs, find_span};
 use super::BSpline;
-use crate::point::{add_scaled, dist2, dot, point_segment_distance, sub, Point, Real};
+use crate::point::{add_scaled, dist2, dot, point_segment_distance, sub, Aabb, Point, Real};
 
 /// Coarse samples per non-empty knot span used to seed the projection.
 const SAMPLES_PER_SPAN: usize = 8;
@@ -122,7 +122,8 @@ impl<const D: usize> BSpline<D> {
     ///
     /// # Algorithm
     /// P&T §6.1: the curve is sampled coarsely (8 points per knot span, at least 64), the
-    /// closest segments of that polyline give start values, and Newton's method on
+    /// closest segments of that polyline give start values (spans are skipped by the bounding
+    /// box of their control points when they cannot hold the closest point), and Newton's method on
     /// `f(u) = C′(u)·(C(u) − p)` refines each, with step halving so the distance never grows
     /// and steps kept within the neighbouring segments; the best result wins. End points of
     /// an open curve are candidates (the foot may be an end, not orthogonal). A closed curve
@@ -141,51 +142,75 @@ pub struct Projector<'a, const D: usize> {
     curve: &'a BSpline<D>,
     params: Vec<Real>,
     points: Vec<Point<D>>,
+    /// Samples per non-empty span; span `j` covers samples `j·per ..= (j+1)·per`.
+    per: usize,
+    /// Bounding box of each non-empty span's `p + 1` control points, which holds that piece
+    /// of the curve and of the polyline (convex hull property, P&T §3.2).
+    boxes: Vec<Aabb<D>>,
 }
 
 impl<'a, const D: usize> Projector<'a, D> {
-    /// Samples `curve` for projection.
+    /// Samples `curve` for projection: `O(n p²)` once, for `n` control points.
     pub fn new(curve: &'a BSpline<D>) -> Self {
         let p = curve.degree;
         let t = &curve.knots;
         let n = curve.control_points.len();
-        let mut params = Vec::new();
-        for k in p..n {
-            if t[k + 1] > t[k] {
-                for s in 0..SAMPLES_PER_SPAN {
-                    params.push(t[k] + (t[k + 1] - t[k]) * s as Real / SAMPLES_PER_SPAN as Real);
-                }
+        let spans: Vec<usize> = (p..n).filter(|&k| t[k + 1] > t[k]).collect();
+        let per = SAMPLES_PER_SPAN.max(MIN_SAMPLES.div_ceil(spans.len()));
+        let mut params = Vec::with_capacity(spans.len() * per + 1);
+        let mut boxes = Vec::with_capacity(spans.len());
+        for &k in &spans {
+            for s in 0..per {
+                params.push(t[k] + (t[k + 1] - t[k]) * s as Real / per as Real);
             }
+            let cps = &curve.control_points[k - p..=k];
+            boxes.push(Aabb::of(cps).expect("p + 1 control points"));
         }
         params.push(t[n]);
-        if params.len() < MIN_SAMPLES {
-            let (a, b) = curve.domain();
-            params = (0..MIN_SAMPLES)
-                .map(|i| a + (b - a) * i as Real / (MIN_SAMPLES - 1) as Real)
-                .collect();
-            params[MIN_SAMPLES - 1] = b;
-        }
         let points = params.iter().map(|&u| curve.evaluate(u)).collect();
         Projector {
             curve,
             params,
             points,
+            per,
+            boxes,
         }
     }
 
     /// The foot point of `q`: `(parameter, point, distance)`, as [`BSpline::project`].
+    ///
+    /// Spans whose control-point box is farther than the nearest span end sample are skipped,
+    /// so a query costs `O(n)` plus the few spans near `q`.
     pub fn project(&self, q: &Point<D>) -> (Real, Point<D>, Real) {
-        let segs = self.points.len() - 1;
+        let per = self.per;
+        let box_dist2 = |b: &Aabb<D>| -> Real {
+            (0..D)
+                .map(|k| {
+                    let d = (b.min[k] - q[k]).max(q[k] - b.max[k]).max(0.0);
+                    d * d
+                })
+                .sum()
+        };
+        let bound = (0..=self.boxes.len())
+            .map(|j| dist2(q, &self.points[j * per]))
+            .fold(Real::INFINITY, Real::min);
         // The few closest polyline segments, by (distance, index) so ties are deterministic.
         let mut best: Vec<(Real, usize, Real)> = Vec::with_capacity(CANDIDATES + 1);
-        for i in 0..segs {
-            let (d, s) = point_segment_distance(q, &self.points[i], &self.points[i + 1]);
-            if best.len() < CANDIDATES || d < best[best.len() - 1].0 {
-                best.push((d, i, s));
-                best.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
-                best.truncate(CANDIDATES);
+        for (j, b) in self.boxes.iter().enumerate() {
+            // Written as a `>` test so that a NaN query still gets candidates.
+            if box_dist2(b) > bound {
+                continue;
+            }
+            for i in j * per..(j + 1) * per {
+                let (d, s) = point_segment_distance(q, &self.points[i], &self.points[i + 1]);
+                if best.len() < CANDIDATES || d < best[best.len() - 1].0 {
+                    best.push((d, i, s));
+                    best.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
+                    best.truncate(CANDIDATES);
+                }
             }
         }
+        let segs = self.points.len() - 1;
         let mut result: Option<(Real, Point<D>, Real)> = None;
         for &(_, i, s) in &best {
             let u0 = self.params[i] + s * (self.params[i + 1] - self.params[i]);
@@ -415,6 +440,28 @@ mod tests {
                 .fold(Real::INFINITY, Real::min);
             assert!(d <= brute + 1e-12, "d={d} brute={brute}");
             assert!(brute - d < 1e-6);
+        }
+    }
+
+    #[test]
+    fn project_on_closed_curve_matches_dense_brute_force() {
+        let mut rng = Rng::new(7);
+        let c = closed_quadratic();
+        let dense = c.sample(200_001);
+        for _ in 0..30 {
+            let q = [rng.range(-2.0, 2.0), rng.range(-2.0, 2.0)];
+            let (u, pt, d) = c.project(&q);
+            let (a, b) = c.domain();
+            assert!(a <= u && u < b);
+            assert!(dist(&c.evaluate(u), &pt) < 1e-14);
+            let brute = dense
+                .iter()
+                .map(|x| dist(x, &q))
+                .fold(Real::INFINITY, Real::min);
+            assert!(
+                d <= brute + 1e-12 && brute - d < 1e-6,
+                "d={d} brute={brute}"
+            );
         }
     }
 

@@ -126,7 +126,11 @@ pub struct Fit<const D: usize> {
 /// 3. Open: a clamped knot vector by averaging (P&T eqs. 9.68–9.69), `P_0` and `P_{n−1}` equal
 ///    to the first and last data point (end interpolation), and the interior control points
 ///    from the normal equations `NᵀN P = R` (eq. 9.66), which are banded with half-bandwidth
-///    `p` and solved by a banded Cholesky. Closed (*departs from P&T and the paper*): a periodic
+///    `p` and solved by a banded Cholesky. *Departure:* when those knots leave the equations
+///    ill-conditioned (smallest relative pivot below `1e-8`, which happens as `n` approaches
+///    `m`), the knots are recomputed by averaging resampled parameters (eq. 9.8 applied to
+///    `n` parameters interpolated evenly from the `ū_k`), which stays well conditioned up to
+///    interpolation. Closed (*departs from P&T and the paper*): a periodic
 ///    fit with periodic averaging knots and cyclic normal equations (band plus wrap-around
 ///    corners), stored wrapped (see [`BSpline`]), `C^{p−1}` across the seam.
 /// 4. *Departs from the paper's fixed count*: with [`FitParams::control_points`] `None`, the
@@ -145,7 +149,8 @@ pub struct Fit<const D: usize> {
 /// * [`Error::TooFewPoints`] for fewer than 2 points (closed: 3), also after repeated points
 ///   are merged.
 /// * [`Error::Degenerate`] when all points coincide.
-/// * [`Error::Fit`] when the normal equations are numerically singular.
+/// * [`Error::Fit`] when the normal equations are numerically singular, or the coordinates
+///   are so large that distances overflow.
 pub fn fit<const D: usize>(points: &[Point<D>], params: &FitParams) -> Result<Fit<D>> {
     check_params(params)?;
     validate_finite(points)?;
@@ -167,7 +172,12 @@ pub fn fit<const D: usize>(points: &[Point<D>], params: &FitParams) -> Result<Fi
     let radius = points.iter().map(|q| dist(q, &centre)).fold(0.0, Real::max);
     let magnitude = centre.iter().fold(0.0, |m: Real, c| m.max(c.abs()));
     let coincide = points.iter().all(|q| q == &points[0]);
-    if coincide || !(radius > 4.0 * Real::EPSILON * magnitude && radius.is_finite()) {
+    if !radius.is_finite() {
+        return Err(Error::Fit(format!(
+            "the points spread too far to measure (radius {radius})"
+        )));
+    }
+    if coincide || radius <= 4.0 * Real::EPSILON * magnitude {
         return Err(Error::Degenerate {
             points: points.len(),
         });
