@@ -1165,6 +1165,33 @@ mod more_tests {
     }
 
     #[test]
+    fn seeded_small_awkward_inputs_never_panic() {
+        let mut rng = Rng::new(38);
+        for _ in 0..300 {
+            let m = 2 + rng.below(12);
+            let mut pts: Vec<Point<3>> = Vec::new();
+            for _ in 0..m {
+                let q = match rng.below(4) {
+                    0 if !pts.is_empty() => pts[pts.len() - 1],
+                    1 => [rng.uniform(), 2.0 * rng.uniform(), 0.0],
+                    _ => [rng.normal(), rng.normal(), 1e6 * rng.normal()],
+                };
+                pts.push(q);
+            }
+            let params = FitParams::default()
+                .with_degree(1 + rng.below(5))
+                .with_closed(rng.below(2) == 0)
+                .with_tolerance(10f64.powi(-(rng.below(10) as i32)))
+                .with_smoothing(if rng.below(3) == 0 { 1e-3 } else { 0.0 })
+                .with_control_points((rng.below(3) == 0).then(|| 1 + rng.below(m + 2)));
+            if let Ok(f) = fit(&pts, &params) {
+                assert!(f.max_error.is_finite() && f.parameters.len() == m);
+                assert!(f.curve.sample(5).iter().flatten().all(|c| c.is_finite()));
+            }
+        }
+    }
+
+    #[test]
     fn fit_is_deterministic() {
         let pts = wiggle(70, 37);
         let params = FitParams::default().with_tolerance(0.03);
