@@ -1,0 +1,208 @@
+//! How a fitted curve is judged against a known centre curve (DESIGN §4).
+//!
+//! Both curves are polylines (the fit densely sampled, the truth from
+//! [`crate::generate`]). Every distance is measured from a *vertex* of one polyline to the
+//! *segments* of the other, exactly ([`crate::point::point_segment_distance`], accelerated by
+//! [`PolylineIndex`]); nothing is densified. With ≥ 1000 fit samples and ≥ 4000 truth
+//! vertices the vertex-to-segment figures are within a sag (`κ h²/8`) of the continuous ones.
+//!
+//! DESIGN §4 divides the distances by the cloud's mean half-thickness and takes the coverage
+//! tolerance to be one half-thickness; [`compare_polylines`] leaves that division to the
+//! caller, so that it can also be used with other units.
+
+mod index;
+mod intersections;
+#[cfg(test)]
+mod tests;
+
+pub use index::{Closest, PolylineIndex};
+pub use intersections::self_intersections_2d;
+
+use crate::point::{dist, Point, Real};
+
+/// The figures of one fit-versus-truth comparison (DESIGN §4). Divide the distances by the
+/// cloud's mean half-thickness to compare across shapes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Comparison {
+    /// Two-sided Hausdorff distance: `max(fit_to_truth_max, truth_to_fit_max)`.
+    pub hausdorff: Real,
+    /// Symmetric mean distance: the average of the arc-length-weighted mean distance from the
+    /// fit to the truth and that from the truth to the fit.
+    pub mean_distance: Real,
+    /// Largest distance from a fit vertex to the truth.
+    pub fit_to_truth_max: Real,
+    /// Largest distance from a truth vertex to the fit (large when the fit misses a part).
+    pub truth_to_fit_max: Real,
+    /// Share, in `[0, 1]`, of the truth's arc length within `coverage_tolerance` of the fit.
+    pub coverage: Real,
+}
+
+/// Distances from every point to a polyline's segments, in input order, exactly and in
+/// parallel (see [`PolylineIndex`]).
+///
+/// # Returns
+/// One distance per point; all `+∞` when `polyline` is empty.
+///
+/// # Examples
+/// ```
+/// use cloudcurve::metrics::polyline_distance;
+/// let square = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
+/// let d = polyline_distance(&[[0.5, 0.25], [2.0, 0.5]], &square, true);
+/// assert_eq!(d, vec![0.25, 1.0]);
+/// // Open, the left side is missing.
+/// assert_eq!(polyline_distance(&[[0.25, 0.5]], &square, false), vec![0.5]);
+/// ```
+pub fn polyline_distance<const D: usize>(
+    points: &[Point<D>],
+    polyline: &[Point<D>],
+    closed: bool,
+) -> Vec<Real> {
+    PolylineIndex::new(polyline, closed).distances(points)
+}
+
+/// Arc-length weight of each vertex: half the length of each segment it ends (the trapezoid
+/// rule over the polyline). Equal weights when the polyline has no length.
+fn vertex_weights<const D: usize>(polyline: &[Point<D>], closed: bool) -> Vec<Real> {
+    let n = polyline.len();
+    let mut w = vec![0.0; n];
+    let mut add = |i: usize, j: usize| {
+        let l = 0.5 * dist(&polyline[i], &polyline[j]);
+        w[i] += l;
+        w[j] += l;
+    };
+    for i in 1..n {
+        add(i - 1, i);
+    }
+    if closed && n >= 3 {
+        add(n - 1, 0);
+    }
+    if w.iter().sum::<Real>() <= 0.0 {
+        w.iter_mut().for_each(|x| *x = 1.0);
+    }
+    w
+}
+
+fn weighted_mean(values: &[Real], weights: &[Real]) -> Real {
+    let total: Real = weights.iter().sum();
+    values.iter().zip(weights).map(|(v, w)| v * w).sum::<Real>() / total
+}
+
+/// Compares a fitted polyline with the true one (DESIGN §4).
+///
+/// # Algorithm
+/// Distances from the fit's vertices to the truth's segments and from the truth's vertices to
+/// the fit's segments ([`polyline_distance`]). Means are weighted by arc length (trapezoid
+/// rule over the vertices, [`Comparison::mean_distance`]), so an unevenly sampled fit is not
+/// judged by where its samples cluster; coverage is the arc-length-weighted share of truth
+/// vertices within `coverage_tolerance` (inclusive) of the fit. O((n + m) log(n + m)).
+///
+/// # Returns
+/// All distances NaN and coverage 0 when either polyline is empty (coverage NaN when the truth
+/// is empty). A one-vertex polyline is a point.
+///
+/// # Examples
+/// ```
+/// use cloudcurve::metrics::compare_polylines;
+/// let truth: Vec<[f64; 2]> = (0..=100).map(|i| [i as f64 / 10.0, 0.0]).collect();
+/// let fit: Vec<[f64; 2]> = truth.iter().take(51).map(|p| [p[0], 0.1]).collect();
+/// let c = compare_polylines(&fit, false, &truth, false, 0.2);
+/// assert!((c.fit_to_truth_max - 0.1).abs() < 1e-12);
+/// assert!((c.truth_to_fit_max - (25.0f64 + 0.01).sqrt()).abs() < 1e-12);
+/// assert!((c.coverage - 0.515).abs() < 1e-12); // x ≤ 5.1 of [0, 10], trapezoid weights
+/// ```
+pub fn compare_polylines<const D: usize>(
+    fit: &[Point<D>],
+    fit_closed: bool,
+    truth: &[Point<D>],
+    truth_closed: bool,
+    coverage_tolerance: Real,
+) -> Comparison {
+    if fit.is_empty() || truth.is_empty() {
+        return Comparison {
+            hausdorff: Real::NAN,
+            mean_distance: Real::NAN,
+            fit_to_truth_max: Real::NAN,
+            truth_to_fit_max: Real::NAN,
+            coverage: if truth.is_empty() { Real::NAN } else { 0.0 },
+        };
+    }
+    let fit_to_truth = polyline_distance(fit, truth, truth_closed);
+    let truth_to_fit = polyline_distance(truth, fit, fit_closed);
+    let max = |v: &[Real]| v.iter().cloned().fold(0.0, Real::max);
+    let fit_to_truth_max = max(&fit_to_truth);
+    let truth_to_fit_max = max(&truth_to_fit);
+    let wf = vertex_weights(fit, fit_closed);
+    let wt = vertex_weights(truth, truth_closed);
+    let mean_distance =
+        0.5 * (weighted_mean(&fit_to_truth, &wf) + weighted_mean(&truth_to_fit, &wt));
+    let covered: Vec<Real> = truth_to_fit
+        .iter()
+        .map(|&d| if d <= coverage_tolerance { 1.0 } else { 0.0 })
+        .collect();
+    Comparison {
+        hausdorff: fit_to_truth_max.max(truth_to_fit_max),
+        mean_distance,
+        fit_to_truth_max,
+        truth_to_fit_max,
+        coverage: weighted_mean(&covered, &wt),
+    }
+}
+
+/// Summary statistics of a list of distances.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Distances {
+    /// Arithmetic mean.
+    pub mean: Real,
+    /// Root mean square.
+    pub rms: Real,
+    /// Largest value.
+    pub max: Real,
+    /// `(p, value)` for p = 50, 90, 95 and 99: the p-th percentile, interpolated linearly
+    /// between order statistics (Hyndman & Fan type 7, as NumPy's default).
+    pub percentiles: Vec<(Real, Real)>,
+}
+
+/// The percentiles [`distance_summary`] reports.
+pub const PERCENTILES: [Real; 4] = [50.0, 90.0, 95.0, 99.0];
+
+/// Mean, RMS, maximum and percentiles of `values` (e.g. [`polyline_distance`] output).
+///
+/// # Returns
+/// For an empty slice every figure is NaN (the percentile list still names 50, 90, 95, 99).
+/// A NaN value makes mean and RMS NaN; it sorts above every number (`total_cmp`), so it also
+/// shows as the maximum.
+///
+/// # Examples
+/// ```
+/// use cloudcurve::metrics::distance_summary;
+/// let s = distance_summary(&[3.0, 1.0, 2.0, 4.0]);
+/// assert_eq!((s.mean, s.max), (2.5, 4.0));
+/// assert_eq!(s.percentiles[0], (50.0, 2.5));
+/// ```
+pub fn distance_summary(values: &[Real]) -> Distances {
+    let n = values.len();
+    if n == 0 {
+        return Distances {
+            mean: Real::NAN,
+            rms: Real::NAN,
+            max: Real::NAN,
+            percentiles: PERCENTILES.iter().map(|&p| (p, Real::NAN)).collect(),
+        };
+    }
+    let mut sorted = values.to_vec();
+    sorted.sort_by(|a, b| a.total_cmp(b));
+    let mean = values.iter().sum::<Real>() / n as Real;
+    let rms = (values.iter().map(|v| v * v).sum::<Real>() / n as Real).sqrt();
+    let percentile = |p: Real| {
+        let h = (n - 1) as Real * p / 100.0;
+        let lo = h.floor() as usize;
+        let hi = (lo + 1).min(n - 1);
+        sorted[lo] + (h - lo as Real) * (sorted[hi] - sorted[lo])
+    };
+    Distances {
+        mean,
+        rms,
+        max: sorted[n - 1],
+        percentiles: PERCENTILES.iter().map(|&p| (p, percentile(p))).collect(),
+    }
+}
