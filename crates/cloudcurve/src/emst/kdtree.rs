@@ -1,0 +1,201 @@
+//! A compact kd-tree for the Borůvka EMST: points permuted into tree order, one node per
+//! contiguous range, tight bounding boxes per node.
+//!
+//! Nodes are stored in pre-order with both children of a node allocated next to each other
+//! (`right = left + 1`), so every child has a larger index than its parent and a reverse
+//! sweep over the node array visits children before parents (used to refresh the per-node
+//! component labels each Borůvka round).
+
+use crate::point::{Point, Real};
+
+/// Largest number of points in a leaf.
+pub(crate) const LEAF_SIZE: usize = 8;
+
+/// One node: a range of tree-ordered points and their bounding box.
+#[derive(Debug, Clone)]
+pub(crate) struct Node<const D: usize> {
+    /// Smallest coordinate on each axis over the node's points.
+    pub(crate) lo: Point<D>,
+    /// Largest coordinate on each axis over the node's points.
+    pub(crate) hi: Point<D>,
+    /// First point (tree order).
+    pub(crate) start: u32,
+    /// One past the last point (tree order).
+    pub(crate) end: u32,
+    /// Index of the left child (the right child is `left + 1`); `0` for a leaf.
+    pub(crate) left: u32,
+}
+
+impl<const D: usize> Node<D> {
+    /// Whether the node has no children.
+    #[inline]
+    pub(crate) fn is_leaf(&self) -> bool {
+        self.left == 0
+    }
+
+    /// Squared distance from `q` to the node's box; never larger than the computed
+    /// [`dist2`](crate::point::dist2) from `q` to any point in the node, because floating-point
+    /// subtraction, squaring and summation are monotone.
+    #[inline]
+    pub(crate) fn min_dist2(&self, q: &Point<D>) -> Real {
+        let mut s = 0.0;
+        for k in 0..D {
+            let d = if q[k] < self.lo[k] {
+                self.lo[k] - q[k]
+            } else if q[k] > self.hi[k] {
+                q[k] - self.hi[k]
+            } else {
+                0.0
+            };
+            s += d * d;
+        }
+        s
+    }
+}
+
+/// The tree: points in tree order, their original indices, and the nodes (root at 0).
+#[derive(Debug, Clone)]
+pub(crate) struct KdTree<const D: usize> {
+    /// Points permuted into tree order.
+    pub(crate) points: Vec<Point<D>>,
+    /// `index[t]` is the input index of tree point `t`.
+    pub(crate) index: Vec<u32>,
+    /// Nodes in pre-order, root first.
+    pub(crate) nodes: Vec<Node<D>>,
+}
+
+impl<const D: usize> KdTree<D> {
+    /// Builds the tree by median splits on the widest axis of each node's box.
+    /// O(n log n) time, O(n) memory. Requires `D >= 1` and `points.len() <= u32::MAX`.
+    pub(crate) fn build(points: &[Point<D>]) -> KdTree<D> {
+        let n = points.len();
+        let mut perm: Vec<u32> = (0..n as u32).collect();
+        let mut nodes = Vec::with_capacity(2 * n.div_ceil(LEAF_SIZE) + 1);
+        if n > 0 {
+            nodes.push(Self::leaf(points, &perm, 0, n));
+            Self::split(points, &mut perm, &mut nodes, 0);
+        }
+        let tree_points = perm.iter().map(|&i| points[i as usize]).collect();
+        KdTree {
+            points: tree_points,
+            index: perm,
+            nodes,
+        }
+    }
+
+    fn leaf(points: &[Point<D>], perm: &[u32], start: usize, end: usize) -> Node<D> {
+        let mut lo = points[perm[start] as usize];
+        let mut hi = lo;
+        for &i in &perm[start + 1..end] {
+            let p = &points[i as usize];
+            for k in 0..D {
+                lo[k] = lo[k].min(p[k]);
+                hi[k] = hi[k].max(p[k]);
+            }
+        }
+        Node {
+            lo,
+            hi,
+            start: start as u32,
+            end: end as u32,
+            left: 0,
+        }
+    }
+
+    fn split(points: &[Point<D>], perm: &mut [u32], nodes: &mut Vec<Node<D>>, node: usize) {
+        let (start, end) = (nodes[node].start as usize, nodes[node].end as usize);
+        if end - start <= LEAF_SIZE {
+            return;
+        }
+        let (lo, hi) = (nodes[node].lo, nodes[node].hi);
+        let mut axis = 0;
+        for k in 1..D {
+            if hi[k] - lo[k] > hi[axis] - lo[axis] {
+                axis = k;
+            }
+        }
+        let mid = start + (end - start) / 2;
+        perm[start..end].select_nth_unstable_by(mid - start, |&i, &j| {
+            points[i as usize][axis].total_cmp(&points[j as usize][axis])
+        });
+        let left = nodes.len();
+        nodes[node].left = left as u32;
+        nodes.push(Self::leaf(points, perm, start, mid));
+        nodes.push(Self::leaf(points, perm, mid, end));
+        Self::split(points, perm, nodes, left);
+        Self::split(points, perm, nodes, left + 1);
+    }
+
+    /// Depth of the tree (a root-only tree has depth 1).
+    #[cfg(test)]
+    pub(crate) fn depth(&self) -> usize {
+        fn go<const D: usize>(t: &KdTree<D>, i: usize) -> usize {
+            let n = &t.nodes[i];
+            if n.is_leaf() {
+                1
+            } else {
+                1 + go(t, n.left as usize).max(go(t, n.left as usize + 1))
+            }
+        }
+        if self.nodes.is_empty() {
+            0
+        } else {
+            go(self, 0)
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::point::dist2;
+    use crate::rng::Rng;
+
+    #[test]
+    fn empty_tree_has_no_nodes() {
+        let t = KdTree::<3>::build(&[]);
+        assert!(t.nodes.is_empty() && t.points.is_empty());
+    }
+
+    #[test]
+    fn all_identical_points_split_by_count() {
+        let pts = vec![[1.0, 2.0]; 1000];
+        let t = KdTree::build(&pts);
+        assert!(t.depth() <= 10);
+        assert!(t.nodes.iter().all(|n| n.min_dist2(&[1.0, 2.0]) == 0.0));
+    }
+
+    #[test]
+    fn nodes_partition_points_and_boxes_are_tight() {
+        let mut rng = Rng::new(7);
+        let pts: Vec<[Real; 3]> = (0..777)
+            .map(|_| [rng.uniform(), rng.uniform(), rng.normal()])
+            .collect();
+        let t = KdTree::build(&pts);
+        let mut seen = t.index.clone();
+        seen.sort_unstable();
+        assert!(seen.iter().enumerate().all(|(i, &s)| s as usize == i));
+        for (t_i, &i) in t.index.iter().enumerate() {
+            assert_eq!(t.points[t_i], pts[i as usize]);
+        }
+        for (i, n) in t.nodes.iter().enumerate() {
+            if n.is_leaf() {
+                assert!((n.end - n.start) as usize <= LEAF_SIZE);
+            } else {
+                let (l, r) = (&t.nodes[n.left as usize], &t.nodes[n.left as usize + 1]);
+                assert!(n.left as usize > i);
+                assert_eq!(
+                    (l.start, l.end, r.start, r.end),
+                    (n.start, l.end, l.end, n.end)
+                );
+            }
+            let q = [0.3, -0.2, 5.0];
+            for p in &t.points[n.start as usize..n.end as usize] {
+                assert!(n.min_dist2(&q) <= dist2(&q, p));
+                for k in 0..3 {
+                    assert!(n.lo[k] <= p[k] && p[k] <= n.hi[k]);
+                }
+            }
+        }
+    }
+}
