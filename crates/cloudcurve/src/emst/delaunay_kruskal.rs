@@ -140,3 +140,164 @@ fn site_key(points: &[[Real; 2]], u: &Site, v: &Site) -> u128 {
     let d2 = dist2(&points[u.index as usize], &points[v.index as usize]);
     edge_key(d2, u.index, v.index)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::emst::test_clouds::*;
+    use crate::rng::Rng;
+
+    #[test]
+    fn delaunay_empty_single_two_three_points() {
+        assert!(delaunay_kruskal(&[]).is_empty());
+        assert!(delaunay_kruskal(&[[3.0, 4.0]]).is_empty());
+        let two = [[3.0, 4.0], [0.0, 0.0]];
+        assert_eq!(
+            delaunay_kruskal(&two),
+            vec![Edge {
+                a: 0,
+                b: 1,
+                length: 5.0
+            }]
+        );
+        let three = [[0.0, 0.0], [2.0, 0.0], [1.5, 5.0]];
+        assert_same_as_prim(&three, &delaunay_kruskal(&three));
+        assert_eq!(pairs(&delaunay_kruskal(&three)), vec![(0, 1), (1, 2)]);
+        // Isosceles: the two equal legs tie and the smaller index wins.
+        let tie = [[0.0, 0.0], [2.0, 0.0], [1.0, 5.0]];
+        assert_eq!(pairs(&delaunay_kruskal(&tie)), vec![(0, 1), (0, 2)]);
+    }
+
+    #[test]
+    fn delaunay_all_points_identical() {
+        let pts = vec![[1.5, -2.0]; 40];
+        let edges = delaunay_kruskal(&pts);
+        assert_same_as_prim(&pts, &edges);
+        assert!(edges.iter().all(|e| e.a == 0 && e.length == 0.0));
+    }
+
+    #[test]
+    fn delaunay_two_distinct_positions_with_duplicates() {
+        let pts = [[1.0, 1.0], [0.0, 0.0], [1.0, 1.0], [0.0, 0.0], [0.0, 0.0]];
+        let edges = delaunay_kruskal(&pts);
+        assert_same_as_prim(&pts, &edges);
+        assert_eq!(pairs(&edges), vec![(0, 2), (1, 3), (1, 4), (0, 1)]);
+    }
+
+    #[test]
+    fn delaunay_negative_zero_is_a_duplicate_of_zero() {
+        let pts = [[0.0, 0.0], [-0.0, 0.0], [1.0, -0.0], [1.0, 0.0], [0.0, 2.0]];
+        let edges = delaunay_kruskal(&pts);
+        assert_same_as_prim(&pts, &edges);
+        assert_eq!(edges.iter().filter(|e| e.length == 0.0).count(), 2);
+    }
+
+    #[test]
+    fn spade_builds_no_faces_for_collinear_points() {
+        // Why the collinear branch exists: spade reports the degenerate state.
+        let line: Vec<[Real; 2]> = (0..5).map(|i| [i as Real, 2.0 * i as Real]).collect();
+        let sites: Vec<Site> = (0..5).map(|i| site(&line, i)).collect();
+        let t = DelaunayTriangulation::<Site>::bulk_load(sites).unwrap();
+        assert!(t.all_vertices_on_line());
+        assert_eq!(t.num_inner_faces(), 0);
+    }
+
+    #[test]
+    fn delaunay_collinear_horizontal_vertical_diagonal() {
+        let mut rng = Rng::new(SEED);
+        let horizontal: Vec<[Real; 2]> = (0..700).map(|_| [rng.range(-3.0, 3.0), 1.0]).collect();
+        let vertical: Vec<[Real; 2]> = (0..700).map(|_| [-2.0, rng.uniform()]).collect();
+        let diagonal: Vec<[Real; 2]> = (0..700)
+            .map(|_| {
+                let t = rng.range(-1e3, 1e3);
+                [t, t]
+            })
+            .collect();
+        let anti: Vec<[Real; 2]> = (0..700).map(|i| [i as Real, -3.0 * i as Real]).collect();
+        for pts in [horizontal, vertical, diagonal, anti] {
+            let pts = with_duplicates(&pts, SEED);
+            assert_same_as_prim(&pts, &delaunay_kruskal(&pts));
+        }
+        let three = [[0.0, 0.0], [2.0, 2.0], [1.0, 1.0]];
+        assert_eq!(pairs(&delaunay_kruskal(&three)), vec![(0, 2), (1, 2)]);
+    }
+
+    #[test]
+    fn delaunay_nearly_collinear_points() {
+        let pts: Vec<[Real; 2]> = (0..1000)
+            .map(|i| [i as Real * 0.1, i as Real * 0.3])
+            .collect();
+        assert_same_as_prim(&pts, &delaunay_kruskal(&pts));
+    }
+
+    #[test]
+    fn delaunay_integer_grid_ties() {
+        for (side, seed) in [(2, SEED), (3, SEED + 1), (10, SEED + 2), (50, SEED + 3)] {
+            let pts = grid::<2>(side, seed);
+            assert_same_as_prim(&pts, &delaunay_kruskal(&pts));
+        }
+        let pts = with_duplicates(&grid::<2>(30, SEED), SEED + 4);
+        assert_same_as_prim(&pts, &delaunay_kruskal(&pts));
+    }
+
+    #[test]
+    fn delaunay_duplicates_in_random_cloud() {
+        let pts = with_duplicates(&uniform::<2>(2000, SEED), SEED + 1);
+        let edges = delaunay_kruskal(&pts);
+        assert_same_as_prim(&pts, &edges);
+        assert_eq!(edges.iter().filter(|e| e.length == 0.0).count(), 200);
+    }
+
+    #[test]
+    fn delaunay_uniform_clouds_match_prim() {
+        for (k, n) in [4usize, 10, 100, 1000, 3000].into_iter().enumerate() {
+            let pts = uniform::<2>(n, SEED + k as u64);
+            assert_same_as_prim(&pts, &delaunay_kruskal(&pts));
+        }
+    }
+
+    #[test]
+    fn delaunay_clustered_clouds_match_prim() {
+        let pts = clustered::<2>(2500, 6, SEED);
+        assert_same_as_prim(&pts, &delaunay_kruskal(&pts));
+    }
+
+    #[test]
+    fn delaunay_offset_and_scaled_coordinates() {
+        let base = uniform::<2>(1500, SEED);
+        for (offset, scale) in [
+            (1e6, 1.0),
+            (0.0, 1e-6),
+            (1e6, 1e-6),
+            (1e12, 1.0),
+            (-1e12, 1e-3),
+        ] {
+            let pts = affine(&base, offset, scale);
+            assert_same_as_prim(&pts, &delaunay_kruskal(&pts));
+        }
+    }
+
+    #[test]
+    fn delaunay_out_of_spade_range_falls_back_to_boruvka() {
+        let base = uniform::<2>(500, SEED);
+        for scale in [1e-50, 1e100] {
+            let pts = affine(&base, 0.0, scale);
+            assert_eq!(pairs(&delaunay_kruskal(&pts)), pairs(&boruvka(&pts)));
+        }
+    }
+
+    #[test]
+    fn delaunay_agrees_with_boruvka() {
+        let clouds = [
+            uniform::<2>(5000, SEED + 7),
+            clustered::<2>(5000, 4, SEED + 8),
+            with_duplicates(&grid::<2>(60, SEED + 9), SEED + 10),
+            affine(&uniform::<2>(3000, SEED + 11), 1e6, 1e-6),
+        ];
+        for pts in &clouds {
+            let (d, b) = (delaunay_kruskal(pts), boruvka(pts));
+            assert_valid(pts, &d);
+            assert_eq!(pairs(&d), pairs(&b));
+        }
+    }
+}

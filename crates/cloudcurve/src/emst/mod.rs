@@ -229,3 +229,97 @@ pub(crate) fn assert_indexable(n: usize) {
         "EMST supports at most u32::MAX points, got {n}"
     );
 }
+
+#[cfg(test)]
+mod tests {
+    use super::test_clouds::*;
+    use super::*;
+
+    fn edge(a: u32, b: u32, length: Real) -> Edge {
+        Edge { a, b, length }
+    }
+
+    #[test]
+    fn new_empty_and_single_point() {
+        let empty = Emst::new::<2>(&[]);
+        assert!(empty.is_empty() && empty.edges().is_empty());
+        empty.check_spanning_tree().unwrap();
+        let one = Emst::new(&[[1.0, 2.0, 3.0]]);
+        assert_eq!((one.len(), one.edges().len()), (1, 0));
+        assert!(one.neighbours(0).is_empty());
+        one.check_spanning_tree().unwrap();
+    }
+
+    #[test]
+    fn new_dispatches_2d_to_delaunay_and_others_to_boruvka() {
+        let p2 = with_duplicates(&uniform::<2>(800, SEED), SEED);
+        let t2 = Emst::new(&p2);
+        t2.check_spanning_tree().unwrap();
+        assert_eq!(t2.edges(), delaunay_kruskal(&p2).as_slice());
+        let p3 = uniform::<3>(800, SEED);
+        let t3 = Emst::new(&p3);
+        t3.check_spanning_tree().unwrap();
+        assert_eq!(t3.edges(), boruvka(&p3).as_slice());
+        assert_same_as_prim(&p3, t3.edges());
+        let p1: Vec<[Real; 1]> = (0..50).map(|i| [(i * 7 % 50) as Real]).collect();
+        assert_same_as_prim(&p1, Emst::new(&p1).edges());
+    }
+
+    #[test]
+    fn new_adjacency_matches_edges() {
+        let pts = grid::<2>(6, SEED);
+        let tree = Emst::new(&pts);
+        let degree_sum: usize = (0..tree.len()).map(|i| tree.neighbours(i).len()).sum();
+        assert_eq!(degree_sum, 2 * (pts.len() - 1));
+        assert!((tree.total_length() - 35.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn check_rejects_wrong_edge_count() {
+        let t = Emst::from_edges(3, vec![edge(0, 1, 1.0)]);
+        assert!(t.check_spanning_tree().unwrap_err().contains("expected 2"));
+        let t = Emst::from_edges(1, vec![edge(0, 0, 0.0)]);
+        assert!(t.check_spanning_tree().is_err());
+    }
+
+    #[test]
+    fn check_rejects_cycle_and_disconnection() {
+        // Three edges over four points, with a cycle 0-1-2 and point 3 left out.
+        let t = Emst::from_edges(4, vec![edge(0, 1, 1.0), edge(1, 2, 1.0), edge(0, 2, 1.0)]);
+        assert!(t.check_spanning_tree().unwrap_err().contains("cycle"));
+    }
+
+    #[test]
+    fn check_rejects_self_loop_and_bad_lengths() {
+        let t = Emst::from_edges(2, vec![edge(1, 1, 0.0)]);
+        assert!(t.check_spanning_tree().unwrap_err().contains("a < b"));
+        for bad in [-1.0, Real::NAN, Real::INFINITY] {
+            let t = Emst::from_edges(2, vec![edge(0, 1, bad)]);
+            assert!(t.check_spanning_tree().unwrap_err().contains("length"));
+        }
+    }
+
+    #[test]
+    fn check_rejects_out_of_range_index() {
+        // Built by hand: from_edges itself would index out of bounds.
+        let t = Emst {
+            n: 2,
+            edges: vec![edge(0, 5, 1.0)],
+            offsets: vec![0, 1, 2],
+            adjacency: vec![5, 0],
+        };
+        assert!(t
+            .check_spanning_tree()
+            .unwrap_err()
+            .contains("out of range"));
+    }
+
+    #[test]
+    fn edge_key_orders_by_length_then_indices() {
+        assert!(edge_key(1.0, 5, 9) < edge_key(2.0, 0, 1));
+        assert!(edge_key(1.0, 9, 2) < edge_key(1.0, 3, 4));
+        assert!(edge_key(1.0, 3, 2) < edge_key(1.0, 2, 4));
+        assert_eq!(key_pair(edge_key(0.5, 7, 3)), (3, 7));
+        assert!(edge_key(0.0, 1, 2) < edge_key(Real::MIN_POSITIVE, 0, 1));
+    }
+}
