@@ -17,6 +17,9 @@ const MIXED: u32 = u32::MAX;
 /// Deepest kd-tree the query stack holds: a median-split tree over at most `u32::MAX`
 /// points has depth ≤ 33.
 const STACK: usize = 64;
+/// Nearest neighbours kept per point from the first round: while one of them lies in
+/// another component, it answers the point's query without a tree search.
+const KNN: usize = 8;
 
 /// What one point learnt in the last round it was queried.
 #[derive(Debug, Clone, Copy)]
@@ -134,6 +137,13 @@ fn rounds<const D: usize>(tree: &KdTree<D>) -> Vec<(u32, u32)> {
     ];
     let mut best = vec![(u128::MAX, NONE); n];
     let mut pairs = Vec::with_capacity(n - 1);
+    let mut knn = vec![NONE; n * KNN];
+    let mut reach = vec![Real::INFINITY; n];
+    knn.par_chunks_mut(KNN)
+        .zip(reach.par_iter_mut())
+        .enumerate()
+        .with_min_len(256)
+        .for_each(|(i, (list, r))| k_nearest(tree, i, list, r));
     loop {
         label_nodes(tree, &comp, &mut node_comp);
         if node_comp[0] != MIXED {
@@ -154,7 +164,10 @@ fn rounds<const D: usize>(tree: &KdTree<D>) -> Vec<(u32, u32)> {
             .par_iter_mut()
             .enumerate()
             .with_min_len(256)
-            .for_each(|(i, f)| nearest_other(tree, &comp, &node_comp, &bounds, i, f));
+            .for_each(|(i, f)| {
+                let near = (&knn[i * KNN..(i + 1) * KNN], reach[i]);
+                nearest_other(tree, &comp, &node_comp, &bounds, near, i, f)
+            });
         for (i, f) in found.iter().enumerate() {
             let c = comp[i] as usize;
             if f.other != NONE && f.key < best[c].0 {
@@ -210,13 +223,81 @@ fn label_nodes<const D: usize>(tree: &KdTree<D>, comp: &[u32], node_comp: &mut [
     }
 }
 
+/// The [`KNN`] smallest keys from tree point `i` to the other points, as tree positions in
+/// key order (padded with [`NONE`]), and the squared distance of the last (`∞` if fewer).
+fn k_nearest<const D: usize>(tree: &KdTree<D>, i: usize, list: &mut [u32], reach: &mut Real) {
+    let q = &tree.points[i];
+    let qi = tree.index[i];
+    let mut keys = [u128::MAX; KNN];
+    let mut who = [NONE; KNN];
+    let mut len = 0;
+    let mut limit = Real::INFINITY;
+    let mut stack = [(0u32, 0.0); STACK];
+    let mut top = 1;
+    while top > 0 {
+        top -= 1;
+        let (k, near) = stack[top];
+        if near > limit {
+            continue;
+        }
+        let node = &tree.nodes[k as usize];
+        if node.is_leaf() {
+            for t in node.start as usize..node.end as usize {
+                let d2 = dist2(q, &tree.points[t]);
+                if t == i || d2 > limit {
+                    continue;
+                }
+                let key = edge_key(d2, qi, tree.index[t]);
+                if len == KNN && key >= keys[KNN - 1] {
+                    continue;
+                }
+                // Insertion into the sorted list, dropping the last when full.
+                let mut at = len.min(KNN - 1);
+                while at > 0 && keys[at - 1] > key {
+                    keys[at] = keys[at - 1];
+                    who[at] = who[at - 1];
+                    at -= 1;
+                }
+                keys[at] = key;
+                who[at] = t as u32;
+                len = (len + 1).min(KNN);
+                if len == KNN {
+                    limit = Real::from_bits((keys[KNN - 1] >> 64) as u64);
+                }
+            }
+        } else {
+            let (l, r) = (node.left, node.left + 1);
+            let dl = tree.nodes[l as usize].min_dist2(q);
+            let dr = tree.nodes[r as usize].min_dist2(q);
+            let children = if dl <= dr {
+                [(r, dr), (l, dl)]
+            } else {
+                [(l, dl), (r, dr)]
+            };
+            for (child, d) in children {
+                if d <= limit {
+                    stack[top] = (child, d);
+                    top += 1;
+                }
+            }
+        }
+    }
+    list.copy_from_slice(&who);
+    *reach = limit;
+}
+
 /// The shortest edge from tree point `i` to another component, under the key order, into
 /// `f` (`f.other == NONE` when none beats the component's bound), and a tighter lower bound.
+///
+/// `near` is the point's [`k_nearest`] list and reach. Every point missing from the list
+/// has a larger key than every listed one, so the first listed point of another component
+/// is the answer; if there is none, the answer is at least `reach` away.
 fn nearest_other<const D: usize>(
     tree: &KdTree<D>,
     comp: &[u32],
     node_comp: &[u32],
     bounds: &[AtomicU64],
+    near: (&[u32], Real),
     i: usize,
     f: &mut Candidate,
 ) {
@@ -229,6 +310,19 @@ fn nearest_other<const D: usize>(
         return;
     }
     let q = &tree.points[i];
+    let (list, reach) = near;
+    if let Some(&j) = list.iter().find(|&&j| j != NONE && comp[j as usize] != c) {
+        let d2 = dist2(q, &tree.points[j as usize]);
+        shared.fetch_min(d2.to_bits(), Relaxed);
+        f.key = edge_key(d2, tree.index[i], tree.index[j as usize]);
+        f.other = j;
+        f.lower = f.lower.max(d2);
+        return;
+    }
+    f.lower = f.lower.max(reach);
+    if f.lower > component_bound() {
+        return;
+    }
     let qi = tree.index[i];
     let mut best_key = u128::MAX;
     let mut best_d2 = Real::INFINITY;

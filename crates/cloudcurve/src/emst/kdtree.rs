@@ -65,15 +65,39 @@ pub(crate) struct KdTree<const D: usize> {
 }
 
 impl<const D: usize> KdTree<D> {
-    /// Builds the tree by median splits on the widest axis of each node's box.
-    /// O(n log n) time, O(n) memory. Requires `D >= 1` and `points.len() <= u32::MAX`.
+    /// Builds the tree by median splits on the widest axis of each node's points.
+    /// O(n log n) time (the top levels in parallel), O(n) memory. Requires `D >= 1` and
+    /// `points.len() <= u32::MAX`.
     pub(crate) fn build(points: &[Point<D>]) -> KdTree<D> {
         let n = points.len();
         let mut perm: Vec<u32> = (0..n as u32).collect();
         let mut nodes = Vec::with_capacity(2 * n.div_ceil(LEAF_SIZE) + 1);
         if n > 0 {
-            nodes.push(Self::leaf(points, &perm, 0, n));
-            Self::split(points, &mut perm, &mut nodes, 0);
+            // The shape depends on n only (splits at the middle of each range), so it is laid
+            // out first and the points are then partitioned into it in parallel.
+            nodes.push(Node {
+                lo: [0.0; D],
+                hi: [0.0; D],
+                start: 0,
+                end: n as u32,
+                left: 0,
+            });
+            Self::shape(&mut nodes, 0);
+            Self::partition(points, &mut perm, &nodes, 0);
+            for k in (0..nodes.len()).rev() {
+                let node = &nodes[k];
+                let (lo, hi) = if node.is_leaf() {
+                    bounds(points, &perm[node.start as usize..node.end as usize])
+                } else {
+                    let (l, r) = (&nodes[node.left as usize], &nodes[node.left as usize + 1]);
+                    (
+                        std::array::from_fn(|d| l.lo[d].min(r.lo[d])),
+                        std::array::from_fn(|d| l.hi[d].max(r.hi[d])),
+                    )
+                };
+                nodes[k].lo = lo;
+                nodes[k].hi = hi;
+            }
         }
         let tree_points = perm.iter().map(|&i| points[i as usize]).collect();
         KdTree {
@@ -83,47 +107,57 @@ impl<const D: usize> KdTree<D> {
         }
     }
 
-    fn leaf(points: &[Point<D>], perm: &[u32], start: usize, end: usize) -> Node<D> {
-        let mut lo = points[perm[start] as usize];
-        let mut hi = lo;
-        for &i in &perm[start + 1..end] {
-            let p = &points[i as usize];
-            for k in 0..D {
-                lo[k] = lo[k].min(p[k]);
-                hi[k] = hi[k].max(p[k]);
-            }
-        }
-        Node {
-            lo,
-            hi,
-            start: start as u32,
-            end: end as u32,
-            left: 0,
-        }
-    }
-
-    fn split(points: &[Point<D>], perm: &mut [u32], nodes: &mut Vec<Node<D>>, node: usize) {
-        let (start, end) = (nodes[node].start as usize, nodes[node].end as usize);
-        if end - start <= LEAF_SIZE {
+    /// Splits node `k` and its descendants at the middle of their ranges.
+    fn shape(nodes: &mut Vec<Node<D>>, k: usize) {
+        let (start, end) = (nodes[k].start, nodes[k].end);
+        if (end - start) as usize <= LEAF_SIZE {
             return;
         }
-        let (lo, hi) = (nodes[node].lo, nodes[node].hi);
+        let mid = start + (end - start) / 2;
+        let left = nodes.len();
+        nodes[k].left = left as u32;
+        for (start, end) in [(start, mid), (mid, end)] {
+            nodes.push(Node {
+                lo: [0.0; D],
+                hi: [0.0; D],
+                start,
+                end,
+                left: 0,
+            });
+        }
+        Self::shape(nodes, left);
+        Self::shape(nodes, left + 1);
+    }
+
+    /// Permutes `perm` (the range of node `k`) so that each child gets the points below,
+    /// respectively above, the median on the widest axis of the range's bounding box.
+    fn partition(points: &[Point<D>], perm: &mut [u32], nodes: &[Node<D>], k: usize) {
+        let node = &nodes[k];
+        if node.is_leaf() {
+            return;
+        }
+        let (lo, hi) = bounds(points, perm);
         let mut axis = 0;
-        for k in 1..D {
-            if hi[k] - lo[k] > hi[axis] - lo[axis] {
-                axis = k;
+        for d in 1..D {
+            if hi[d] - lo[d] > hi[axis] - lo[axis] {
+                axis = d;
             }
         }
-        let mid = start + (end - start) / 2;
-        perm[start..end].select_nth_unstable_by(mid - start, |&i, &j| {
+        let mid = perm.len() / 2;
+        perm.select_nth_unstable_by(mid, |&i, &j| {
             points[i as usize][axis].total_cmp(&points[j as usize][axis])
         });
-        let left = nodes.len();
-        nodes[node].left = left as u32;
-        nodes.push(Self::leaf(points, perm, start, mid));
-        nodes.push(Self::leaf(points, perm, mid, end));
-        Self::split(points, perm, nodes, left);
-        Self::split(points, perm, nodes, left + 1);
+        let (below, above) = perm.split_at_mut(mid);
+        let left = node.left as usize;
+        if below.len() >= 16 * 1024 {
+            rayon::join(
+                || Self::partition(points, below, nodes, left),
+                || Self::partition(points, above, nodes, left + 1),
+            );
+        } else {
+            Self::partition(points, below, nodes, left);
+            Self::partition(points, above, nodes, left + 1);
+        }
     }
 
     /// Depth of the tree (a root-only tree has depth 1).
@@ -143,6 +177,20 @@ impl<const D: usize> KdTree<D> {
             go(self, 0)
         }
     }
+}
+
+/// Bounding box of the points `perm` refers to (`perm` not empty).
+fn bounds<const D: usize>(points: &[Point<D>], perm: &[u32]) -> (Point<D>, Point<D>) {
+    let mut lo = points[perm[0] as usize];
+    let mut hi = lo;
+    for &i in &perm[1..] {
+        let p = &points[i as usize];
+        for k in 0..D {
+            lo[k] = lo[k].min(p[k]);
+            hi[k] = hi[k].max(p[k]);
+        }
+    }
+    (lo, hi)
 }
 
 #[cfg(test)]
