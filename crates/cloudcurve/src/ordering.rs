@@ -48,6 +48,8 @@ pub struct Ordering<const D: usize> {
 }
 
 const FREE: u32 = u32::MAX;
+/// Cosine of the half-angle of the cone searched when bridging a gap (25°).
+const BRIDGE_COS: Real = 0.906_307_787;
 
 struct Walker<'a, const D: usize> {
     pts: &'a [Point<D>],
@@ -65,6 +67,41 @@ impl<const D: usize> Walker<'_, D> {
         self.index.for_each_within(c, self.h, |j, _| ball.push(j));
         // The kd-tree visits in its own order; sort so ties resolve by index (deterministic).
         self.ball.sort_unstable();
+    }
+
+    fn gather_radius(&mut self, c: &Point<D>, radius: Real) {
+        self.ball.clear();
+        let ball = &mut self.ball;
+        self.index.for_each_within(c, radius, |j, _| ball.push(j));
+        self.ball.sort_unstable();
+    }
+
+    /// The unconsumed point of the current ball furthest from `c` that lies ahead of `c`
+    /// along `line` and within the turn cone around `dir`.
+    fn furthest_ahead(
+        &self,
+        c: &Point<D>,
+        cur: usize,
+        line: &Point<D>,
+        dir: &Point<D>,
+        cos_turn: Real,
+        radius: Real,
+    ) -> Option<(Real, usize)> {
+        let mut best: Option<(Real, usize)> = None;
+        for &j in &self.ball {
+            if self.consumed[j] != FREE || j == cur {
+                continue;
+            }
+            let v = sub(&self.pts[j], c);
+            let d = dist(&self.pts[j], c);
+            if d == 0.0 || d > radius || dot(&v, line) <= 0.0 || dot(&v, dir) < cos_turn * d {
+                continue;
+            }
+            if best.is_none_or(|(bd, _)| d > bd) {
+                best = Some((d, j));
+            }
+        }
+        best
     }
 
     /// Principal direction of the points in the current ball.
@@ -111,19 +148,14 @@ impl<const D: usize> Walker<'_, D> {
             self.gather(&c);
             let line = self.direction(&c).unwrap_or(dir);
             let line = if dot(&line, &dir) < 0.0 { scale(&line, -1.0) } else { line };
-            let mut best: Option<(Real, usize)> = None;
-            for &j in &self.ball {
-                if self.consumed[j] != FREE || j == cur {
-                    continue;
-                }
-                let v = sub(&self.pts[j], &c);
-                let d = dist(&self.pts[j], &c);
-                if d == 0.0 || dot(&v, &line) <= 0.0 || dot(&v, &dir) < self.cos_turn * d {
-                    continue;
-                }
-                if best.is_none_or(|(bd, _)| d > bd) {
-                    best = Some((d, j));
-                }
+            let mut best = self.furthest_ahead(&c, cur, &line, &dir, self.cos_turn, self.h);
+            if best.is_none() {
+                // Gap bridging: a sparse thin cloud can have holes a little wider than h.
+                // Look up to twice as far, but only in a narrow cone straight ahead.
+                let keep = std::mem::take(&mut self.ball);
+                self.gather_radius(&c, 2.0 * self.h);
+                best = self.furthest_ahead(&c, cur, &line, &dir, BRIDGE_COS, 2.0 * self.h);
+                self.ball = keep;
             }
             *step_id += 1;
             for &j in &self.ball {
@@ -158,6 +190,8 @@ impl<const D: usize> Walker<'_, D> {
 /// - every point of a ball once visited is *consumed* and never stepped to again, and a step
 ///   may turn by at most `max_turn_degrees`: no double-backs;
 /// - the first walk consumes only the half ball ahead of the start, so the second can leave;
+/// - when nothing lies ahead within `h`, the walk may bridge a gap of up to `2h` straight
+///   ahead (within 25° of its heading) before it ends;
 /// - **closed curves**: when the first walk runs out of points within `1.5 h` of its start after
 ///   at least four steps, the curve is closed and the second walk is skipped.
 ///

@@ -111,11 +111,12 @@ impl<const D: usize> Reconstruction<D> {
     }
 }
 
-/// The ordering radius used when none is given: the estimated mean half-thickness of the
-/// cloud, but at least 3× the median nearest-neighbour spacing of the thin cloud's input, so
-/// that a step always finds points ahead.
-pub fn resolve_order_radius(half_thickness: Real, spacing: Real, h0: Real) -> Real {
-    let h = half_thickness.max(3.0 * spacing);
+/// The ordering radius used when none is given: the median MLS radius `H` of the last
+/// thinning pass (about the width of the cloud, since Algorithm 2 grows `H` until the
+/// neighbourhood is elongated), but at least 3× the input's median nearest-neighbour spacing,
+/// so that a step always finds points ahead.
+pub fn resolve_order_radius(median_radius: Real, spacing: Real, h0: Real) -> Real {
+    let h = median_radius.max(3.0 * spacing);
     if h > 0.0 {
         h
     } else {
@@ -195,7 +196,8 @@ pub fn reconstruct<const D: usize>(
 
     let t = Instant::now();
     let h = params.order_h.unwrap_or_else(|| {
-        resolve_order_radius(thinning.half_thickness, thinning.spacing, thinning.params.h0)
+        let last_radius = thinning.passes.last().map_or(0.0, |p| p.median_radius);
+        resolve_order_radius(last_radius, thinning.spacing, thinning.params.h0)
     });
     let mut ordering = order(
         &thinning.points,
@@ -271,7 +273,7 @@ impl<const D: usize> Reconstruction<D> {
     /// paper's Figs. 13–16.
     pub fn figure_svg(&self, input: &[Point<D>], title: &str) -> String {
         let subtitle = format!(
-            "{} points · H₀={:.3g} · {} passes · h={:.3g} · {} ordered · {} control points · {}",
+            "{} points · H₀={:.4} · {} passes · h={:.4} · {} ordered · {} control points · {}",
             self.input_points,
             self.params.thin.h0,
             self.thinning.passes.len(),

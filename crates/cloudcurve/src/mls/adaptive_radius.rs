@@ -92,7 +92,7 @@ fn top_two_eigenvalues<const D: usize>(cov: &[[Real; D]; D]) -> (Real, Real) {
     )
 }
 
-/// Algorithm 2: starting from `H₀`, collect (Algorithm 1) and grow `H` by `ε_h` **while**
+/// Algorithm 2: starting from `h_start` (`H₀` in the first pass), collect (Algorithm 1) and grow `H` by `ε_h` **while**
 /// `ρ < ρ₀`.
 ///
 /// The printed loop says `until ρ < ρ₀`; the text ("expand the region until the region has a
@@ -106,6 +106,7 @@ pub fn collect_adaptive<const D: usize>(
     connectivity: &Connectivity<'_, D>,
     centre: usize,
     search: &RadiusSearch,
+    h_start: Real,
 ) -> RadiusOutcome {
     collector.start(centre);
     let star = points[centre];
@@ -114,7 +115,7 @@ pub fn collect_adaptive<const D: usize>(
         sum: [0.0; D],
         sq: [[0.0; D]; D],
     };
-    let mut h = search.h0;
+    let mut h = h_start.clamp(search.h0, search.h_max);
     loop {
         let first_new = collector.grow(points, connectivity, h);
         for &(j, _) in &collector.members[first_new.max(1)..] {
@@ -219,7 +220,7 @@ mod tests {
                 adaptive: true,
             };
             let centre = (0..pts.len()).find(|&i| pts[i][0].abs() < 1.0).unwrap();
-            let out = collect_adaptive(&mut c, &pts, &conn, centre, &search);
+            let out = collect_adaptive(&mut c, &pts, &conn, centre, &search, search.h0);
             assert!(!out.capped && out.rho >= 0.7);
             assert!(
                 out.h > want_min && out.h < 4.0 * want_min,

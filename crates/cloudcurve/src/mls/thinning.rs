@@ -231,6 +231,11 @@ impl ThinParams {
 /// Algorithm 1 and take one MLS step ([`mls_step`]); move the points whose `ε*` exceeds the
 /// tolerance. Stop when no point moves or after `max_passes` (paper §3, Fig. 9).
 ///
+/// Departure from the paper: from the second pass on, a point's radius search starts at the
+/// radius it settled on in the previous pass rather than at `H₀`. A half-thinned cloud is
+/// already elongated at `H₀`, so restarting there would smooth the later passes at the scale
+/// of the point spacing instead of the thickness, leaving clumps and waviness behind.
+///
 /// Cost per pass: the EMST, plus for each point a walk over its final neighbourhood (at most
 /// `max_neighbours` points).
 ///
@@ -309,11 +314,12 @@ pub fn thin<const D: usize>(points: &[Point<D>], params: &ThinParams) -> Result<
             }
         };
         let cur = &current;
+        let start_radii = &radii;
         let steps: Vec<_> = (0..n)
             .into_par_iter()
             .map(|i| {
                 pool.with(|c| {
-                    let out = collect_adaptive(c, cur, &connectivity, i, &search);
+                    let out = collect_adaptive(c, cur, &connectivity, i, &search, start_radii[i]);
                     let step = mls_step(cur, &c.members, out.h, params.weight);
                     (step, out, c.members.len())
                 })
