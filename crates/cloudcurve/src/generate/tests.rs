@@ -245,19 +245,23 @@ fn same_params_give_identical_output_and_seeds_differ() {
 
 #[test]
 fn output_is_pinned_for_a_fixed_seed() {
-    // Guards the "same seed, same bytes forever" contract (DESIGN §2): a change to the
-    // sampling order shows up here.
+    // Guards the "same seed, same bytes forever" contract (DESIGN §2): any change to the
+    // sampling order or arithmetic shows up here. Update only on purpose. (The trigonometric
+    // functions come from the platform libm, so another platform may differ in the last bit.)
     let s = curve2(
         Shape2::Arc,
         &GenerateParams::new().with_points(3).with_seed(1),
     )
     .unwrap();
-    let again = curve2(
-        Shape2::Arc,
-        &GenerateParams::new().with_points(3).with_seed(1),
-    )
-    .unwrap();
-    assert_eq!(s.points, again.points);
+    let bits: Vec<[u64; 2]> = s.points.iter().map(|p| p.map(Real::to_bits)).collect();
+    assert_eq!(
+        bits,
+        [
+            [13839616641279198316, 4613616522946670236],
+            [13840327565234406243, 13828323091170178901],
+            [13839800166243959732, 4614267673220409086],
+        ]
+    );
     for p in &s.points {
         assert!((norm(p) - 5.0).abs() <= 0.3 + 1e-12);
     }

@@ -156,8 +156,9 @@ impl Segments {
 /// segment asks for the later segments whose boxes meet its box and tests them with
 /// orientation predicates in `f64` (exact for inputs whose products are exact, e.g. small
 /// integers; near-degenerate contacts are decided by rounding). The pairs are independent,
-/// so the count runs in parallel and is deterministic. About O(n log n + k) for curve-like
-/// polylines with k candidate pairs; 10⁵ segments take well under a second.
+/// so the count runs in parallel and is deterministic. O(n log n + k) with k the number of
+/// segment pairs whose boxes meet: 10⁵ segments of a curve take well under a second, but a
+/// scribble through random points (k ≈ n²) is quadratic.
 ///
 /// # Returns
 /// 0 for fewer than 3 distinct vertices (for an open polyline, fewer than 2 segments).
