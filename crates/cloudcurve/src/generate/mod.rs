@@ -21,12 +21,12 @@
 //! | shape | curve | extent | default mean half-thickness |
 //! |---|---|---|---|
 //! | `sine` | y = sin(2πx/5), x ∈ [−5, 5] (two periods), open | 10 × 2 | 0.2 |
-//! | `spiral` | Archimedean ρ = 1.5 + 0.32θ, θ ∈ [0, 3.5π] (1.75 turns), open | ≈ 9.5 × 8.6 | 0.2 |
+//! | `spiral` | Archimedean ρ = 1.5 + 0.32θ, θ ∈ [0, 3.5π] (1.75 turns), open | ≈ 8.1 × 9.0 | 0.2 |
 //! | `arc` | circle of radius 5, θ ∈ [−45°, 225°] (¾ turn), open | 10 × 8.5 | 0.3 |
 //! | `ellipse` | semi-axes 5 and 3, closed | 10 × 6 | 0.3 |
 //! | `helix` | radius 3, pitch 4, 2.5 turns, open | 6 × 6 × 10 | 0.3 |
-//! | `trefoil` | 2·(sin t + 2 sin 2t, cos t − 2 cos 2t, −sin 3t), closed | ≈ 12 × 12 × 4 | 0.2 |
-//! | `spiral3` | conical ρ = 1.5 + 3.5θ/4π, z = 6θ/4π, θ ∈ [0, 4π] (2 turns), open | ≈ 9.5 × 9 × 6 | 0.3 |
+//! | `trefoil` | 2·(sin t + 2 sin 2t, cos t − 2 cos 2t, −sin 3t), closed | ≈ 10.9 × 10.1 × 4 | 0.2 |
+//! | `spiral3` | conical ρ = 1.5 + 3.5θ/4π, z = 6θ/4π, θ ∈ [0, 4π] (2 turns), open | ≈ 9.1 × 8.3 × 6 | 0.3 |
 //!
 //! # Thickness never folds
 //!
@@ -35,7 +35,10 @@
 //! far apart along the curve (arc longer than twice their distance) must lie more than
 //! 3 × (r₁ + r₂) apart — the gap between the spiral's arms, between the helix's turns and
 //! between the trefoil's strands. The defaults pass with constant thickness and with
-//! `Thickness::Varying { ratio: 3.0 }`.
+//! `Thickness::Varying { ratio: 3.0 }`. With constant thickness (scale 1) these accept a
+//! mean half-thickness of 0.3 but not 0.35 for `sine` and `spiral`, 0.8 but not 1 for
+//! `ellipse`, 0.6 but not 0.8 for `helix`, 0.4 but not 0.5 for `trefoil`, 0.5 but not 0.6 for
+//! `spiral3`, and at least 1 for `arc`.
 
 mod shapes;
 mod spine;

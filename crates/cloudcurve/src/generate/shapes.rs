@@ -78,7 +78,7 @@ pub(crate) fn helix(t: Real) -> Jet<3> {
 pub(crate) const HELIX_RANGE: (Real, Real) = (0.0, 5.0 * PI);
 
 /// The trefoil knot (sin t + 2 sin 2t, cos t − 2 cos 2t, −sin 3t), scaled by 2: extent about
-/// 12 × 12 × 4, far-apart strands at least 2.43 apart, curvature at most 0.39.
+/// 10.9 × 10.1 × 4, far-apart strands at least 2.43 apart, curvature at most 0.39.
 const TREFOIL_SCALE: Real = 2.0;
 
 pub(crate) fn trefoil(t: Real) -> Jet<3> {
