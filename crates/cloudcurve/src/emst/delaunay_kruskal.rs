@@ -26,9 +26,9 @@ impl HasPosition for Site {
 /// # Algorithm
 /// 1. Sort the points lexicographically; every exact duplicate is joined to the smallest
 ///    index at its position by a zero-length edge and left out of the triangulation.
-/// 2. Triangulate the distinct positions with spade's `bulk_load` (exact predicates). If
-///    they are all collinear spade builds no triangles; the lexicographic order is then the
-///    order along the line and its consecutive pairs are the candidate edges.
+/// 2. Triangulate the distinct positions with spade's `bulk_load` (exact predicates); its
+///    edges are the candidates. If the positions are all collinear spade builds no triangles
+///    but still joins consecutive positions along the line, which is then the whole EMST.
 /// 3. Kruskal over the candidates sorted by (squared length, smaller index, larger index),
 ///    with union by rank and path compression.
 ///
@@ -61,22 +61,12 @@ pub fn delaunay_kruskal(points: &[[Real; 2]]) -> Vec<Edge> {
         let Ok(triangulation) = DelaunayTriangulation::<Site>::bulk_load(sites) else {
             return boruvka(points);
         };
-        if triangulation.all_vertices_on_line() {
-            // Exactly collinear: lexicographic order is the order along the line.
-            let mut line: Vec<Site> = triangulation.vertices().map(|v| *v.data()).collect();
-            line.sort_unstable_by(|u, v| {
-                let (p, q) = (u.position, v.position);
-                (p.x + 0.0)
-                    .total_cmp(&(q.x + 0.0))
-                    .then((p.y + 0.0).total_cmp(&(q.y + 0.0)))
-            });
-            candidates.extend(line.windows(2).map(|w| site_key(points, &w[0], &w[1])));
-        } else {
-            candidates.extend(triangulation.undirected_edges().map(|e| {
-                let [u, v] = e.vertices();
-                site_key(points, u.data(), v.data())
-            }));
-        }
+        // Exactly collinear sites give no triangles, but spade still links consecutive
+        // sites along the line (tested below), which is the whole EMST of a line.
+        candidates.extend(triangulation.undirected_edges().map(|e| {
+            let [u, v] = e.vertices();
+            site_key(points, u.data(), v.data())
+        }));
     }
     candidates.par_sort_unstable();
     let mut sets = UnionFind::new(n);
@@ -91,7 +81,9 @@ pub fn delaunay_kruskal(points: &[[Real; 2]]) -> Vec<Edge> {
         }
     }
     if pairs.len() != n - 1 {
-        // Unreachable with exact predicates; stay exact rather than return a forest.
+        // Unreachable with exact predicates (tests would fail here); in release builds
+        // stay exact rather than return a forest.
+        debug_assert!(false, "Delaunay candidates left the tree disconnected");
         return boruvka(points);
     }
     finish_edges(points, pairs.into_iter())
@@ -193,13 +185,22 @@ mod tests {
     }
 
     #[test]
-    fn spade_builds_no_faces_for_collinear_points() {
-        // Why the collinear branch exists: spade reports the degenerate state.
-        let line: Vec<[Real; 2]> = (0..5).map(|i| [i as Real, 2.0 * i as Real]).collect();
-        let sites: Vec<Site> = (0..5).map(|i| site(&line, i)).collect();
-        let t = DelaunayTriangulation::<Site>::bulk_load(sites).unwrap();
-        assert!(t.all_vertices_on_line());
-        assert_eq!(t.num_inner_faces(), 0);
+    fn spade_joins_consecutive_collinear_points() {
+        // The collinear case relies on this: no faces, but the n − 1 edges along the line.
+        let mut rng = Rng::new(SEED);
+        let mut t: Vec<Real> = (0..50).map(|_| rng.range(-1.0, 1.0)).collect();
+        let line: Vec<[Real; 2]> = t.iter().map(|&t| [0.25 * t, -t]).collect();
+        let sites: Vec<Site> = (0..50).map(|i| site(&line, i)).collect();
+        let tri = DelaunayTriangulation::<Site>::bulk_load(sites).unwrap();
+        assert!(tri.all_vertices_on_line());
+        assert_eq!(tri.num_inner_faces(), 0);
+        assert_eq!(tri.num_undirected_edges(), 49);
+        t.sort_unstable_by(Real::total_cmp);
+        for e in tri.undirected_edges() {
+            let [u, v] = e.vertices().map(|v| -line[v.data().index as usize][1]);
+            let k = t.iter().position(|&x| x == u.min(v)).unwrap();
+            assert_eq!(t[k + 1], u.max(v), "edge skips a point");
+        }
     }
 
     #[test]
