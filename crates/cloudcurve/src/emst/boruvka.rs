@@ -37,15 +37,16 @@ struct Candidate {
 /// for `D ≠ 2`; the paper itself only builds the planar tree, via Delaunay).
 ///
 /// # Algorithm
-/// Points are permuted into kd-tree order (median splits, tight boxes, leaves of 8). Each
-/// round:
+/// Points are permuted into kd-tree order (median splits, tight boxes, leaves of 8), and
+/// the 8 nearest neighbours of every point are found once (in parallel). Each round:
 /// 1. every tree node is labelled with the component of its points, or "mixed";
-/// 2. for every point (in parallel, rayon) a depth-first nearest-neighbour query looks for
-///    the closest point of *another* component, pruning nodes labelled with the point's own
-///    component and nodes farther than the best distance found so far for the point *or for
-///    its whole component* (a shared atomic bound, seeded from the previous round's
-///    candidates). A point whose lower bound from earlier rounds already exceeds its
-///    component's bound is skipped;
+/// 2. for every point (in parallel, rayon) the closest point of *another* component is
+///    looked up: the first such point of its neighbour list if there is one (exact: every
+///    unlisted point has a larger key), else by a depth-first kd-tree query that prunes
+///    nodes labelled with the point's own component and nodes farther than the best
+///    distance found so far for the point *or for its whole component* (a shared atomic
+///    bound, seeded from the previous round's candidates). A point whose lower bound from
+///    earlier rounds already exceeds its component's bound is skipped;
 /// 3. each component keeps its smallest candidate under the total order (squared length,
 ///    smaller index, larger index) and the candidates are merged with union-find.
 ///
