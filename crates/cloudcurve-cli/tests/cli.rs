@@ -52,7 +52,10 @@ fn help_of_every_command_has_an_example() {
         let o = cloudcurve(&[cmd, "--help"], &d.0);
         assert!(o.status.success());
         let text = String::from_utf8_lossy(&o.stdout);
-        assert!(text.contains("EXAMPLES:") && text.contains("cloudcurve "), "{cmd}: {text}");
+        assert!(
+            text.contains("EXAMPLES:") && text.contains("cloudcurve "),
+            "{cmd}: {text}"
+        );
     }
 }
 
@@ -81,7 +84,16 @@ fn reconstruct_sample_writes_result_json_and_svg() {
     let p = v["curve"]["degree"].as_u64().unwrap() as usize;
     let n = v["curve"]["control_points"].as_array().unwrap().len();
     assert_eq!(v["curve"]["knots"].as_array().unwrap().len(), n + p + 1);
-    for key in ["h0", "eps_h", "rho0", "h_max", "tolerance", "h", "seed", "fit_tolerance"] {
+    for key in [
+        "h0",
+        "eps_h",
+        "rho0",
+        "h_max",
+        "tolerance",
+        "h",
+        "seed",
+        "fit_tolerance",
+    ] {
         assert!(v["parameters"][key].is_number(), "parameter {key} missing");
     }
     assert!(v.get("timings_ms").is_none());
@@ -94,7 +106,10 @@ fn same_input_and_seed_give_the_same_bytes() {
     let d = Dir::new("determinism");
     let input = sample_cloud();
     for out in ["a.json", "b.json"] {
-        let o = cloudcurve(&["reconstruct", input.to_str().unwrap(), "-o", out, "-q"], &d.0);
+        let o = cloudcurve(
+            &["reconstruct", input.to_str().unwrap(), "-o", out, "-q"],
+            &d.0,
+        );
         assert!(o.status.success(), "{}", stderr(&o));
     }
     assert_eq!(
@@ -107,9 +122,20 @@ fn same_input_and_seed_give_the_same_bytes() {
 fn bad_parameter_exits_2_names_it_and_writes_nothing() {
     let d = Dir::new("badparam");
     let input = sample_cloud();
-    for (flag, value, name) in [("--rho0", "1.5", "rho0"), ("--h0", "-1", "h0"), ("--degree", "0", "degree")] {
+    for (flag, value, name) in [
+        ("--rho0", "1.5", "rho0"),
+        ("--h0", "-1", "h0"),
+        ("--degree", "0", "degree"),
+    ] {
         let o = cloudcurve(
-            &["reconstruct", input.to_str().unwrap(), "-o", "out.json", flag, value],
+            &[
+                "reconstruct",
+                input.to_str().unwrap(),
+                "-o",
+                "out.json",
+                flag,
+                value,
+            ],
             &d.0,
         );
         assert_eq!(o.status.code(), Some(2), "{flag}");
@@ -126,7 +152,10 @@ fn missing_input_and_bad_row_name_the_file_and_line() {
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("nope.xyz"));
     let bad = d.write("bad.xyz", "0 0\n1 1\n2 x\n");
-    let o = cloudcurve(&["reconstruct", bad.to_str().unwrap(), "-o", "out.json"], &d.0);
+    let o = cloudcurve(
+        &["reconstruct", bad.to_str().unwrap(), "-o", "out.json"],
+        &d.0,
+    );
     assert_eq!(o.status.code(), Some(2));
     let e = stderr(&o);
     assert!(e.contains("bad.xyz") && e.contains('3'), "{e}");
@@ -137,7 +166,9 @@ fn missing_input_and_bad_row_name_the_file_and_line() {
 fn generate_then_reconstruct_round_trip() {
     let d = Dir::new("generate");
     let o = cloudcurve(
-        &["generate", "ellipse", "-n", "1500", "--seed", "4", "-o", "e.xyz", "--truth", "t.xyz"],
+        &[
+            "generate", "ellipse", "-n", "1500", "--seed", "4", "-o", "e.xyz", "--truth", "t.xyz",
+        ],
         &d.0,
     );
     assert!(o.status.success(), "{}", stderr(&o));

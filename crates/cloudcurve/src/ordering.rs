@@ -3,7 +3,7 @@
 use crate::error::{Error, Result};
 use crate::linalg::symmetric_eigen;
 use crate::neighbours::NeighbourIndex;
-use crate::point::{dist, dot, normalize, scale, sub, Point, Real};
+use crate::point::{add, dist, dot, normalize, scale, sub, Point, Real};
 use crate::rng::Rng;
 
 /// Parameters of the ordering walk.
@@ -39,6 +39,10 @@ pub struct Ordering<const D: usize> {
     pub points: Vec<Point<D>>,
     /// Index of each ordered point in the thin cloud (= in the input).
     pub indices: Vec<u32>,
+    /// The points the curve is fitted to: for each step of the walk, the centroid of the thin
+    /// points it consumed (a local average across the cloud's residual width), in walk order,
+    /// plus for an open curve the furthest thin point at each end.
+    pub fit_points: Vec<Point<D>>,
     /// Whether the walk came back to its start: a closed curve.
     pub closed: bool,
     /// The start point of the walk.
@@ -104,6 +108,29 @@ impl<const D: usize> Walker<'_, D> {
         best
     }
 
+    /// The point of the ball around `s` nearest to the ball's centroid: moves a start that
+    /// fell on a straggler onto the body of the thin cloud.
+    fn settle(&mut self, s: usize) -> usize {
+        let c = self.pts[s];
+        self.gather(&c);
+        if self.ball.is_empty() {
+            return s;
+        }
+        let mut mean = [0.0; D];
+        for &j in &self.ball {
+            mean = add(&mean, &self.pts[j]);
+        }
+        let mean = scale(&mean, 1.0 / self.ball.len() as Real);
+        let mut best = (Real::INFINITY, s);
+        for &j in &self.ball {
+            let d = dist(&self.pts[j], &mean);
+            if d < best.0 {
+                best = (d, j);
+            }
+        }
+        best.1
+    }
+
     /// Principal direction of the points in the current ball.
     fn direction(&self, c: &Point<D>) -> Option<Point<D>> {
         if self.ball.len() < 2 {
@@ -135,11 +162,15 @@ impl<const D: usize> Walker<'_, D> {
         }
     }
 
-    /// Walks from `start` with initial heading `heading`; returns the visited points after the
-    /// start. `first` marks the first walk, which consumes only the half ball ahead of the
-    /// start so the opposite walk can still leave from it.
-    fn walk(&mut self, start: usize, heading: Point<D>, step_id: &mut u32, first: bool) -> Vec<usize> {
-        let mut out = Vec::new();
+    /// Walks from `start` with initial heading `heading`. `first` marks the first walk, which
+    /// consumes only the half ball ahead of the start so the opposite walk can still leave
+    /// from it.
+    fn walk(&mut self, start: usize, heading: Point<D>, step_id: &mut u32, first: bool) -> Walk<D> {
+        let mut walk = Walk {
+            points: Vec::new(),
+            centroids: Vec::new(),
+            end: self.pts[start],
+        };
         let mut cur = start;
         let mut dir = heading;
         let mut first_step = first;
@@ -147,7 +178,11 @@ impl<const D: usize> Walker<'_, D> {
             let c = self.pts[cur];
             self.gather(&c);
             let line = self.direction(&c).unwrap_or(dir);
-            let line = if dot(&line, &dir) < 0.0 { scale(&line, -1.0) } else { line };
+            let line = if dot(&line, &dir) < 0.0 {
+                scale(&line, -1.0)
+            } else {
+                line
+            };
             let mut best = self.furthest_ahead(&c, cur, &line, &dir, self.cos_turn, self.h);
             if best.is_none() {
                 // Gap bridging: a sparse thin cloud can have holes a little wider than h.
@@ -158,25 +193,49 @@ impl<const D: usize> Walker<'_, D> {
                 self.ball = keep;
             }
             *step_id += 1;
+            let mut sum = [0.0; D];
+            let mut count = 0usize;
+            let mut extreme = (0.0, c);
             for &j in &self.ball {
                 if self.consumed[j] != FREE {
                     continue;
                 }
-                let ahead = dot(&sub(&self.pts[j], &c), &line) >= 0.0;
-                if !first_step || ahead {
+                let v = sub(&self.pts[j], &c);
+                let along = dot(&v, &line);
+                if !first_step || along >= 0.0 {
                     self.consumed[j] = *step_id;
+                    count += 1;
+                    for k in 0..D {
+                        sum[k] += v[k];
+                    }
+                    if along > extreme.0 {
+                        extreme = (along, self.pts[j]);
+                    }
                 }
+            }
+            if count > 0 {
+                walk.centroids
+                    .push(add(&c, &scale(&sum, 1.0 / count as Real)));
             }
             first_step = false;
             let Some((_, next)) = best else {
-                return out;
+                walk.end = extreme.1;
+                return walk;
             };
             dir = normalize(&sub(&self.pts[next], &c)).unwrap_or(line);
             self.consumed[next] = *step_id;
-            out.push(next);
+            walk.points.push(next);
             cur = next;
         }
     }
+}
+
+/// One walk of [`order`]: the points stepped to, the centroid of the points each step
+/// consumed, and the furthest point consumed by the last step.
+struct Walk<const D: usize> {
+    points: Vec<usize>,
+    centroids: Vec<Point<D>>,
+    end: Point<D>,
 }
 
 /// Orders a thin cloud: the paper's walk from a (seeded) random point, outwards in both
@@ -213,17 +272,6 @@ pub fn order<const D: usize>(thin: &[Point<D>], params: &OrderParams) -> Result<
         });
     }
     let n = thin.len();
-    let start = match params.start {
-        Some(s) if s < n => s,
-        Some(s) => {
-            return Err(Error::InvalidParameter {
-                name: "start",
-                value: s.to_string(),
-                reason: format!("the cloud has {n} points"),
-            })
-        }
-        None => Rng::new(params.seed).below(n),
-    };
     let mut w = Walker {
         pts: thin,
         index: NeighbourIndex::new(thin)?,
@@ -232,6 +280,48 @@ pub fn order<const D: usize>(thin: &[Point<D>], params: &OrderParams) -> Result<
         consumed: vec![FREE; n],
         ball: Vec::new(),
     };
+    let mut starts = Vec::new();
+    match params.start {
+        Some(s) if s < n => starts.push(s),
+        Some(s) => {
+            return Err(Error::InvalidParameter {
+                name: "start",
+                value: s.to_string(),
+                reason: format!("the cloud has {n} points"),
+            })
+        }
+        None => {
+            let mut rng = Rng::new(params.seed);
+            for _ in 0..RETRIES {
+                let s = rng.below(n);
+                starts.push(w.settle(s));
+            }
+        }
+    }
+    // A start on a straggler can end a walk early; retry from other seeded starts while more
+    // than 1% of the thin cloud is left unvisited, and keep the walk that visits the most.
+    let allowed = n / 100;
+    let mut best: Option<Ordering<D>> = None;
+    for &start in &starts {
+        let o = attempt(&mut w, start);
+        let better = best.as_ref().is_none_or(|b| o.unvisited < b.unvisited);
+        let done = o.unvisited <= allowed;
+        if better {
+            best = Some(o);
+        }
+        if done {
+            break;
+        }
+    }
+    Ok(best.expect("at least one start"))
+}
+
+/// Starts tried by [`order`] before it settles for the walk that visits the most points.
+const RETRIES: usize = 4;
+
+fn attempt<const D: usize>(w: &mut Walker<'_, D>, start: usize) -> Ordering<D> {
+    let thin = w.pts;
+    w.consumed.iter_mut().for_each(|c| *c = FREE);
     let c0 = thin[start];
     w.gather(&c0);
     let mut heading = w.direction(&c0).unwrap_or_else(|| {
@@ -250,26 +340,38 @@ pub fn order<const D: usize>(thin: &[Point<D>], params: &OrderParams) -> Result<
     w.consumed[start] = 0;
     let mut step_id = 0;
     let forward = w.walk(start, heading, &mut step_id, true);
-    let closed = forward.len() >= 4
+    let closed = forward.points.len() >= 4
         && forward
+            .points
             .last()
-            .is_some_and(|&l| dist(&thin[l], &c0) < 1.5 * params.h);
+            .is_some_and(|&l| dist(&thin[l], &c0) < 1.5 * w.h);
     let backward = if closed {
-        Vec::new()
+        None
     } else {
-        w.walk(start, scale(&heading, -1.0), &mut step_id, false)
+        Some(w.walk(start, scale(&heading, -1.0), &mut step_id, false))
     };
-    let mut indices: Vec<u32> = backward.iter().rev().map(|&i| i as u32).collect();
+    let mut indices: Vec<u32> = Vec::new();
+    let mut fit_points = Vec::new();
+    if let Some(b) = &backward {
+        indices.extend(b.points.iter().rev().map(|&i| i as u32));
+        fit_points.push(b.end);
+        fit_points.extend(b.centroids.iter().rev());
+    }
     indices.push(start as u32);
-    indices.extend(forward.iter().map(|&i| i as u32));
+    indices.extend(forward.points.iter().map(|&i| i as u32));
+    fit_points.extend(forward.centroids.iter());
+    if !closed {
+        fit_points.push(forward.end);
+    }
     let unvisited = w.consumed.iter().filter(|&&c| c == FREE).count();
-    Ok(Ordering {
+    Ordering {
         points: indices.iter().map(|&i| thin[i as usize]).collect(),
         indices,
+        fit_points,
         closed,
         start,
         unvisited,
-    })
+    }
 }
 
 #[cfg(test)]
@@ -317,11 +419,21 @@ mod tests {
     fn open_line_is_walked_end_to_end_from_any_start() {
         let pts: Vec<Point<2>> = (0..200).map(|i| [i as Real * 0.05, 0.0]).collect();
         for seed in 0..10 {
-            let o = order(&pts, &OrderParams { seed, ..OrderParams::new(0.3) }).unwrap();
+            let o = order(
+                &pts,
+                &OrderParams {
+                    seed,
+                    ..OrderParams::new(0.3)
+                },
+            )
+            .unwrap();
             assert!(!o.closed);
             check_no_double_back(&o);
             let xs: Vec<Real> = o.points.iter().map(|p| p[0]).collect();
-            let (lo, hi) = (xs[0].min(*xs.last().unwrap()), xs[0].max(*xs.last().unwrap()));
+            let (lo, hi) = (
+                xs[0].min(*xs.last().unwrap()),
+                xs[0].max(*xs.last().unwrap()),
+            );
             assert!(lo < 0.3 && hi > 9.95 - 0.3, "{lo} {hi}");
             assert_eq!(o.unvisited, 0);
         }
@@ -331,10 +443,21 @@ mod tests {
     fn circle_is_detected_closed_and_arc_open() {
         let pts = circle(2000, 1);
         for seed in 0..5 {
-            let o = order(&pts, &OrderParams { seed, ..OrderParams::new(0.5) }).unwrap();
+            let o = order(
+                &pts,
+                &OrderParams {
+                    seed,
+                    ..OrderParams::new(0.5)
+                },
+            )
+            .unwrap();
             assert!(o.closed, "seed {seed}");
             check_no_double_back(&o);
-            assert!(o.points.len() > 50 && o.points.len() < 120, "{}", o.points.len());
+            assert!(
+                o.points.len() > 50 && o.points.len() < 120,
+                "{}",
+                o.points.len()
+            );
         }
         let arc: Vec<Point<2>> = pts.into_iter().filter(|p| p[1] > -3.0).collect();
         let o = order(&arc, &OrderParams::new(0.5)).unwrap();
@@ -345,8 +468,22 @@ mod tests {
     #[test]
     fn same_seed_same_order() {
         let pts = circle(500, 9);
-        let a = order(&pts, &OrderParams { seed: 4, ..OrderParams::new(0.5) }).unwrap();
-        let b = order(&pts, &OrderParams { seed: 4, ..OrderParams::new(0.5) }).unwrap();
+        let a = order(
+            &pts,
+            &OrderParams {
+                seed: 4,
+                ..OrderParams::new(0.5)
+            },
+        )
+        .unwrap();
+        let b = order(
+            &pts,
+            &OrderParams {
+                seed: 4,
+                ..OrderParams::new(0.5)
+            },
+        )
+        .unwrap();
         assert_eq!(a.indices, b.indices);
     }
 }

@@ -126,7 +126,12 @@ pub fn resolve_order_radius(median_radius: Real, spacing: Real, h0: Real) -> Rea
 
 fn translate_curve<const D: usize>(curve: &BSpline<D>, by: &Point<D>) -> Result<BSpline<D>> {
     let cps = curve.control_points().iter().map(|p| add(p, by)).collect();
-    BSpline::new(curve.degree(), curve.knots().to_vec(), cps, curve.is_closed())
+    BSpline::new(
+        curve.degree(),
+        curve.knots().to_vec(),
+        cps,
+        curve.is_closed(),
+    )
 }
 
 fn ms(t: Instant) -> f64 {
@@ -208,7 +213,7 @@ pub fn reconstruct<const D: usize>(
     )?;
     let t_order = ms(t);
     let closed = params.closed.unwrap_or(ordering.closed);
-    if ordering.points.len() < 2 {
+    if ordering.fit_points.len() < 2 {
         return Err(Error::NotCurveLike {
             reason: format!(
                 "the thin cloud reduced to {} ordered point(s) with h = {h}; the cloud may be too small or h too large",
@@ -228,7 +233,7 @@ pub fn reconstruct<const D: usize>(
         closed,
         ..FitParams::default()
     };
-    let mut fitted = fit(&ordering.points, &fit_params)?;
+    let mut fitted = fit(&ordering.fit_points, &fit_params)?;
     let t_fit = ms(t);
 
     let t = Instant::now();
@@ -236,6 +241,7 @@ pub fn reconstruct<const D: usize>(
     translate(&mut samples, &centre);
     translate(&mut thinning.points, &centre);
     translate(&mut ordering.points, &centre);
+    translate(&mut ordering.fit_points, &centre);
     fitted.curve = translate_curve(&fitted.curve, &centre)?;
     let t_diag = ms(t);
     let control_points = fitted.control_points;
@@ -265,7 +271,6 @@ pub fn reconstruct<const D: usize>(
         },
     })
 }
-
 
 #[cfg(feature = "plot")]
 impl<const D: usize> Reconstruction<D> {

@@ -61,7 +61,12 @@ fn rotation_by_an_arbitrary_angle_rotates_the_curve() {
 #[test]
 fn translation_by_a_million_translates_the_curve() {
     let (pts, r) = cloud(Shape2::Sine);
-    let d = deviation(&pts, r, |p| [p[0] + 1e6, p[1] - 1e6], |p| [p[0] - 1e6, p[1] + 1e6]);
+    let d = deviation(
+        &pts,
+        r,
+        |p| [p[0] + 1e6, p[1] - 1e6],
+        |p| [p[0] - 1e6, p[1] + 1e6],
+    );
     assert!(d < TOL, "{d}");
 }
 
@@ -88,6 +93,7 @@ fn shuffling_the_points_gives_the_same_curve() {
         let b = base.thinning.points[i];
         assert!((a[0] - b[0]).abs() < 1e-9 && (a[1] - b[1]).abs() < 1e-9);
     }
-    let d = compare_polylines(&rec.samples, rec.closed, &base.samples, base.closed, r).hausdorff / r;
+    let d =
+        compare_polylines(&rec.samples, rec.closed, &base.samples, base.closed, r).hausdorff / r;
     assert!(d < TOL, "{d}");
 }

@@ -21,11 +21,18 @@ pub fn run(a: &ReconstructArgs) -> Result<()> {
             let pts = table.points::<3>();
             finish(a, &pts, reconstruct(&pts, &params)?)
         }
-        d => bail!("{}: {d}-dimensional points are not supported", table.source_name),
+        d => bail!(
+            "{}: {d}-dimensional points are not supported",
+            table.source_name
+        ),
     }
 }
 
-fn finish<const D: usize>(a: &ReconstructArgs, input: &[[f64; D]], rec: Reconstruction<D>) -> Result<()> {
+fn finish<const D: usize>(
+    a: &ReconstructArgs,
+    input: &[[f64; D]],
+    rec: Reconstruction<D>,
+) -> Result<()> {
     // Render every output in memory first, so that a failure leaves no output at all.
     let mut outputs: Vec<(PathBuf, Vec<u8>)> = Vec::new();
     let json = result_json::to_json(&rec, a.timings);

@@ -27,11 +27,11 @@
 //! # Ok::<(), cloudcurve::Error>(())
 //! ```
 
-pub mod result_json;
 mod atomic_write;
 mod error;
 mod lines;
 mod ply;
+pub mod result_json;
 mod write;
 mod xyz;
 

@@ -1,7 +1,7 @@
 //! The `cloudcurve-result` JSON document (DESIGN §3).
 
-use crate::reconstruct::Reconstruction;
 use crate::point::Point;
+use crate::reconstruct::Reconstruction;
 use serde_json::{json, Value};
 
 /// Version of the result format.
@@ -42,6 +42,7 @@ pub fn to_json<const D: usize>(rec: &Reconstruction<D>, timings: bool) -> Value 
         "samples": points(&rec.samples),
         "ordered_points": points(&rec.ordering.points),
         "ordered_indices": rec.ordering.indices,
+        "fit_points": points(&rec.ordering.fit_points),
         "thin_points": points(&rec.thinning.points),
         "parameters": serde_json::to_value(&rec.params).unwrap_or(Value::Null),
         "diagnostics": {

@@ -236,6 +236,7 @@ mod tests {
                     h_max: 0.1,
                     ..search
                 },
+                search.h0,
             );
             assert!(capped.capped && capped.h <= 0.1);
         }

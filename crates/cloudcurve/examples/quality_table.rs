@@ -1,0 +1,87 @@
+//! Prints the accuracy of reconstructions of every generated family against its true centre
+//! curve (the figures of QUALITY.md).
+//!
+//! ```sh
+//! cargo run --release -p cloudcurve --example quality_table            # 1000 and 10000 points
+//! cargo run --release -p cloudcurve --example quality_table -- 100000  # other sizes
+//! ```
+
+use cloudcurve::generate::{curve2, tube3, GenerateParams, Shape2, Shape3, Synthetic, Thickness};
+use cloudcurve::metrics::{compare_polylines, self_intersections_2d};
+use cloudcurve::reconstruct::{reconstruct, ReconstructParams};
+use std::time::Instant;
+
+fn row<const D: usize>(
+    syn: &Synthetic<D>,
+    n: usize,
+    thick: &str,
+    crossings: impl Fn(&[[f64; D]], bool) -> String,
+) {
+    let t = Instant::now();
+    let rec = match reconstruct(&syn.points, &ReconstructParams::default()) {
+        Ok(r) => r,
+        Err(e) => {
+            println!("| {} | {n} | {thick} | error: {e} |", syn.name);
+            return;
+        }
+    };
+    let secs = t.elapsed().as_secs_f64();
+    let r = syn.mean_half_thickness;
+    let c = compare_polylines(&rec.samples, rec.closed, &syn.centre, syn.closed, r);
+    println!(
+        "| {} | {} | {} | {} | {:.3} | {:.3} | {:.4} | {} | {} | {} | {} | {:.2} |",
+        syn.name,
+        n,
+        thick,
+        if rec.closed == syn.closed {
+            "yes"
+        } else {
+            "**no**"
+        },
+        c.hausdorff / r,
+        c.mean_distance / r,
+        c.coverage,
+        crossings(&rec.samples, rec.closed),
+        rec.ordering.points.len(),
+        rec.params.control_points,
+        rec.thinning.passes.len(),
+        secs
+    );
+}
+
+fn main() {
+    let sizes: Vec<usize> = std::env::args()
+        .skip(1)
+        .filter_map(|a| a.parse().ok())
+        .collect();
+    let sizes = if sizes.is_empty() {
+        vec![1000, 10_000]
+    } else {
+        sizes
+    };
+    println!("| shape | n | thickness | open/closed right | Hausdorff / r | mean / r | coverage | self-intersections | ordered | control points | passes | seconds |");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|");
+    for &n in &sizes {
+        for (thick, th) in [
+            ("constant", Thickness::Constant),
+            ("varying 3×", Thickness::Varying { ratio: 3.0 }),
+        ] {
+            let p = GenerateParams {
+                points: n,
+                seed: 7,
+                thickness: th,
+                ..GenerateParams::default()
+            };
+            for shape in Shape2::ALL {
+                let syn = curve2(shape, &p).unwrap();
+                row(&syn, n, thick, |s, c| {
+                    self_intersections_2d(s, c).to_string()
+                });
+            }
+            for shape in Shape3::ALL {
+                let syn = tube3(shape, &p).unwrap();
+                row(&syn, n, thick, |_, _| "n/a".into());
+            }
+        }
+    }
+}
