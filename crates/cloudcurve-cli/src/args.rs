@@ -58,10 +58,10 @@ pub struct ReconstructArgs {
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
 
-    /// Initial MLS radius H₀ [default: from the cloud's spacing].
+    /// Initial MLS radius H₀ [default: 0.4 × radius of a pilot run of Algorithm 2].
     #[arg(long, help_heading = "Thinning")]
     pub h0: Option<f64>,
-    /// Increment ε_h of H in Algorithm 2 [default: H₀/2].
+    /// Increment ε_h of H in Algorithm 2 [default: H₀/4].
     #[arg(long, help_heading = "Thinning")]
     pub eps_h: Option<f64>,
     /// Correlation threshold ρ₀ in (0, 1): H grows while ρ < ρ₀.
@@ -83,10 +83,10 @@ pub struct ReconstructArgs {
     #[arg(long, help_heading = "Thinning")]
     pub tolerance: Option<f64>,
     /// Most thinning passes.
-    #[arg(long, default_value_t = 4, help_heading = "Thinning")]
+    #[arg(long, default_value_t = 2, help_heading = "Thinning")]
     pub passes: usize,
     /// Fewest neighbours before the correlation is trusted.
-    #[arg(long, default_value_t = 8, help_heading = "Thinning")]
+    #[arg(long, default_value_t = 12, help_heading = "Thinning")]
     pub min_neighbours: usize,
     /// A neighbourhood stops growing at this many points.
     #[arg(long, default_value_t = 3000, help_heading = "Thinning")]

@@ -7,7 +7,7 @@
 //! ```
 
 use cloudcurve::generate::{curve2, tube3, GenerateParams, Shape2, Shape3, Synthetic, Thickness};
-use cloudcurve::metrics::{compare_polylines, self_intersections_2d};
+use cloudcurve::metrics::{compare_polylines, self_intersections_2d, supported_span};
 use cloudcurve::reconstruct::{reconstruct, ReconstructParams};
 use std::time::Instant;
 
@@ -27,7 +27,8 @@ fn row<const D: usize>(
     };
     let secs = t.elapsed().as_secs_f64();
     let r = syn.mean_half_thickness;
-    let c = compare_polylines(&rec.samples, rec.closed, &syn.centre, syn.closed, r);
+    let truth = supported_span(&syn.centre, syn.closed, &syn.points);
+    let c = compare_polylines(&rec.samples, rec.closed, truth, syn.closed, r);
     println!(
         "| {} | {} | {} | {} | {:.3} | {:.3} | {:.4} | {} | {} | {} | {} | {:.2} |",
         syn.name,

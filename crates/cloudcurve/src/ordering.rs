@@ -2,6 +2,7 @@
 
 use crate::error::{Error, Result};
 use crate::linalg::symmetric_eigen;
+use crate::mls::{mls_step, Weight};
 use crate::neighbours::NeighbourIndex;
 use crate::point::{add, dist, dot, normalize, scale, sub, Point, Real};
 use crate::rng::Rng;
@@ -40,8 +41,9 @@ pub struct Ordering<const D: usize> {
     /// Index of each ordered point in the thin cloud (= in the input).
     pub indices: Vec<u32>,
     /// The points the curve is fitted to: for each step of the walk, the centroid of the thin
-    /// points it consumed (a local average across the cloud's residual width), in walk order,
-    /// plus for an open curve the furthest thin point at each end.
+    /// points it consumed (a local average across the cloud's residual width) moved onto the
+    /// local quadratic of the thin cloud (which removes the centroid's inward bias on curved
+    /// parts), in walk order, plus for an open curve the furthest thin point at each end.
     pub fit_points: Vec<Point<D>>,
     /// Whether the walk came back to its start: a closed curve.
     pub closed: bool,
@@ -52,8 +54,8 @@ pub struct Ordering<const D: usize> {
 }
 
 const FREE: u32 = u32::MAX;
-/// Cosine of the half-angle of the cone searched when bridging a gap (25°).
-const BRIDGE_COS: Real = 0.906_307_787;
+/// Cosine of the half-angle of the cone searched when bridging a gap (35°).
+const BRIDGE_COS: Real = 0.819_152_044;
 
 struct Walker<'a, const D: usize> {
     pts: &'a [Point<D>],
@@ -80,14 +82,16 @@ impl<const D: usize> Walker<'_, D> {
         self.ball.sort_unstable();
     }
 
-    /// The unconsumed point of the current ball furthest from `c` that lies ahead of `c`
-    /// along `line` and within the turn cone around `dir`.
+    /// The unconsumed point of the current ball that reaches furthest ahead of `c` along the
+    /// local line `line`, within the turn cone around `line` and within `radius`.
+    ///
+    /// The paper takes the point furthest from `P*`; measuring along the local line instead
+    /// keeps a straggler off to the side from pulling the walk away from the cloud.
     fn furthest_ahead(
         &self,
         c: &Point<D>,
         cur: usize,
         line: &Point<D>,
-        dir: &Point<D>,
         cos_turn: Real,
         radius: Real,
     ) -> Option<(Real, usize)> {
@@ -98,11 +102,12 @@ impl<const D: usize> Walker<'_, D> {
             }
             let v = sub(&self.pts[j], c);
             let d = dist(&self.pts[j], c);
-            if d == 0.0 || d > radius || dot(&v, line) <= 0.0 || dot(&v, dir) < cos_turn * d {
+            let along = dot(&v, line);
+            if d == 0.0 || d > radius || along < cos_turn * d {
                 continue;
             }
-            if best.is_none_or(|(bd, _)| d > bd) {
-                best = Some((d, j));
+            if best.is_none_or(|(ba, _)| along > ba) {
+                best = Some((along, j));
             }
         }
         best
@@ -129,6 +134,26 @@ impl<const D: usize> Walker<'_, D> {
             }
         }
         best.1
+    }
+
+    /// Moves `p` onto the local weighted quadratic of the thin points within `h` (one MLS step
+    /// centred at `p`). A centroid of the points around an arc lies inside the arc by about
+    /// `h²/(6R)`; the quadratic removes that bias while keeping the averaging.
+    fn onto_local_quadratic(&mut self, p: &Point<D>) -> Point<D> {
+        self.gather(p);
+        if self.ball.len() < 3 {
+            return *p;
+        }
+        let mut local = Vec::with_capacity(self.ball.len() + 1);
+        local.push(*p);
+        local.extend(self.ball.iter().map(|&j| self.pts[j]));
+        let members: Vec<(u32, Real)> = (0..local.len())
+            .map(|k| (k as u32, dist(&local[k], p)))
+            .collect();
+        match mls_step(&local, &members, self.h, Weight::Cubic) {
+            Some(step) if dist(&step.moved, p) < self.h => step.moved,
+            _ => *p,
+        }
     }
 
     /// Principal direction of the points in the current ball.
@@ -183,13 +208,13 @@ impl<const D: usize> Walker<'_, D> {
             } else {
                 line
             };
-            let mut best = self.furthest_ahead(&c, cur, &line, &dir, self.cos_turn, self.h);
+            let mut best = self.furthest_ahead(&c, cur, &line, self.cos_turn, self.h);
             if best.is_none() {
                 // Gap bridging: a sparse thin cloud can have holes a little wider than h.
                 // Look up to twice as far, but only in a narrow cone straight ahead.
                 let keep = std::mem::take(&mut self.ball);
                 self.gather_radius(&c, 2.0 * self.h);
-                best = self.furthest_ahead(&c, cur, &line, &dir, BRIDGE_COS, 2.0 * self.h);
+                best = self.furthest_ahead(&c, cur, &line, BRIDGE_COS, 2.0 * self.h);
                 self.ball = keep;
             }
             *step_id += 1;
@@ -244,13 +269,14 @@ struct Walk<const D: usize> {
 /// # Algorithm
 /// Paper §5: at the current point `P*` take the ball `B` of radius `h`, split it by the sign
 /// of `⟨v, L*⟩` (`L*` the local line, here the principal axis of `B`, oriented along the walk),
-/// and step to the furthest point on the side ahead; repeat from the start in the opposite
-/// direction. Beyond the paper:
+/// and step to the point on the side ahead that reaches furthest (measured along `L*`, where the
+/// paper measures the distance from `P*`); repeat from the start in the opposite direction.
+/// Beyond the paper:
 /// - every point of a ball once visited is *consumed* and never stepped to again, and a step
-///   may turn by at most `max_turn_degrees`: no double-backs;
+///   must lie within `max_turn_degrees` of the local line ahead: no double-backs;
 /// - the first walk consumes only the half ball ahead of the start, so the second can leave;
 /// - when nothing lies ahead within `h`, the walk may bridge a gap of up to `2h` straight
-///   ahead (within 25° of its heading) before it ends;
+///   ahead (within 35° of the local line) before it ends;
 /// - **closed curves**: when the first walk runs out of points within `1.5 h` of its start after
 ///   at least four steps, the curve is closed and the second walk is skipped.
 ///
@@ -362,6 +388,13 @@ fn attempt<const D: usize>(w: &mut Walker<'_, D>, start: usize) -> Ordering<D> {
     fit_points.extend(forward.centroids.iter());
     if !closed {
         fit_points.push(forward.end);
+    }
+    let last = fit_points.len().saturating_sub(1);
+    for (k, p) in fit_points.iter_mut().enumerate() {
+        // End points of an open curve stay where the data ends.
+        if closed || (k != 0 && k != last) {
+            *p = w.onto_local_quadratic(p);
+        }
     }
     let unvisited = w.consumed.iter().filter(|&&c| c == FREE).count();
     Ordering {

@@ -225,12 +225,16 @@ pub fn reconstruct<const D: usize>(
     let t = Instant::now();
     let fit_tolerance = params
         .fit_tolerance
-        .unwrap_or(0.25 * thinning.half_thickness.max(thinning.spacing));
+        .unwrap_or(0.1 * thinning.half_thickness.max(thinning.spacing));
+    // An automatic count stops at half the fit points: beyond that a least-squares spline
+    // follows the noise of individual points and its normal equations degrade.
+    let m = ordering.fit_points.len();
     let fit_params = FitParams {
         degree: params.degree,
         control_points: params.control_points,
         tolerance: fit_tolerance,
         closed,
+        max_control_points: Some((m / 2).max(params.degree + 1)),
         ..FitParams::default()
     };
     let mut fitted = fit(&ordering.fit_points, &fit_params)?;

@@ -97,3 +97,116 @@ fn shuffling_the_points_gives_the_same_curve() {
         compare_polylines(&rec.samples, rec.closed, &base.samples, base.closed, r).hausdorff / r;
     assert!(d < TOL, "{d}");
 }
+
+mod three_d {
+    use super::TOL;
+    use cloudcurve::generate::{tube3, GenerateParams, Shape3, Thickness};
+    use cloudcurve::metrics::compare_polylines;
+    use cloudcurve::reconstruct::{reconstruct, ReconstructParams};
+    use cloudcurve::rng::Rng;
+    use cloudcurve::Point;
+
+    fn cloud(shape: Shape3) -> (Vec<Point<3>>, f64) {
+        let s = tube3(
+            shape,
+            &GenerateParams {
+                points: 3000,
+                seed: 5,
+                thickness: Thickness::Varying { ratio: 3.0 },
+                ..GenerateParams::default()
+            },
+        )
+        .unwrap();
+        (s.points, s.mean_half_thickness)
+    }
+
+    /// Rotation by `angle` about the unit `axis` (Rodrigues).
+    fn rotation(axis: [f64; 3], angle: f64) -> [[f64; 3]; 3] {
+        let (s, c) = angle.sin_cos();
+        let [x, y, z] = axis;
+        [
+            [
+                c + x * x * (1.0 - c),
+                x * y * (1.0 - c) - z * s,
+                x * z * (1.0 - c) + y * s,
+            ],
+            [
+                y * x * (1.0 - c) + z * s,
+                c + y * y * (1.0 - c),
+                y * z * (1.0 - c) - x * s,
+            ],
+            [
+                z * x * (1.0 - c) - y * s,
+                z * y * (1.0 - c) + x * s,
+                c + z * z * (1.0 - c),
+            ],
+        ]
+    }
+
+    fn apply(m: &[[f64; 3]; 3], p: &Point<3>) -> Point<3> {
+        std::array::from_fn(|r| m[r][0] * p[0] + m[r][1] * p[1] + m[r][2] * p[2])
+    }
+
+    fn transpose(m: &[[f64; 3]; 3]) -> [[f64; 3]; 3] {
+        std::array::from_fn(|r| std::array::from_fn(|c| m[c][r]))
+    }
+
+    fn deviation(
+        pts: &[Point<3>],
+        r: f64,
+        f: impl Fn(&Point<3>) -> Point<3>,
+        back: impl Fn(&Point<3>) -> Point<3>,
+    ) -> f64 {
+        let base = reconstruct(pts, &ReconstructParams::default()).unwrap();
+        let moved: Vec<Point<3>> = pts.iter().map(&f).collect();
+        let rec = reconstruct(&moved, &ReconstructParams::default()).unwrap();
+        assert_eq!(rec.closed, base.closed);
+        let samples: Vec<Point<3>> = rec.samples.iter().map(&back).collect();
+        compare_polylines(&samples, rec.closed, &base.samples, base.closed, r).hausdorff / r
+    }
+
+    #[test]
+    fn rotation_in_space_rotates_the_curve() {
+        let n = (1.0f64 / 3.0).sqrt();
+        let m = rotation([n, -n, n], 1.1);
+        let mt = transpose(&m);
+        for shape in [Shape3::Helix, Shape3::Trefoil] {
+            let (pts, r) = cloud(shape);
+            let d = deviation(&pts, r, |p| apply(&m, p), |p| apply(&mt, p));
+            assert!(d < TOL, "{shape:?}: {d}");
+        }
+    }
+
+    #[test]
+    fn translation_and_scaling_in_space() {
+        let (pts, r) = cloud(Shape3::Spiral3);
+        let d = deviation(
+            &pts,
+            r,
+            |p| [p[0] + 1e6, p[1] - 2e6, p[2] + 3e6],
+            |p| [p[0] - 1e6, p[1] + 2e6, p[2] - 3e6],
+        );
+        assert!(d < TOL, "translation: {d}");
+        for k in [1e-3, 1e3] {
+            let d = deviation(&pts, r, |p| p.map(|c| c * k), |p| p.map(|c| c / k));
+            assert!(d < TOL, "scale {k}: {d}");
+        }
+    }
+
+    #[test]
+    fn shuffling_points_in_space_gives_the_same_curve() {
+        let (pts, r) = cloud(Shape3::Helix);
+        let base = reconstruct(&pts, &ReconstructParams::default()).unwrap();
+        let mut order: Vec<usize> = (0..pts.len()).collect();
+        Rng::new(3).shuffle(&mut order);
+        let shuffled: Vec<Point<3>> = order.iter().map(|&i| pts[i]).collect();
+        let rec = reconstruct(&shuffled, &ReconstructParams::default()).unwrap();
+        for (k, &i) in order.iter().enumerate() {
+            let (a, b) = (rec.thinning.points[k], base.thinning.points[i]);
+            assert!((0..3).all(|c| (a[c] - b[c]).abs() < 1e-9));
+        }
+        let d =
+            compare_polylines(&rec.samples, rec.closed, &base.samples, base.closed, r).hausdorff;
+        assert!(d / r < TOL, "{}", d / r);
+    }
+}

@@ -1,79 +1,137 @@
 //! Quality of reconstructed curves against the known centre curves of generated clouds
-//! (DESIGN §4). The figures per shape are printed with `--nocapture` and kept in QUALITY.md.
+//! (DESIGN §4). The figures per family are printed with `--nocapture` and kept in QUALITY.md
+//! (`cargo run --release -p cloudcurve --example quality_table` prints the same table).
+//!
+//! The truth of an open curve is clipped to the stretch the cloud samples
+//! ([`supported_span`]): a seeded cloud can leave the tip of a thin end without points.
 
-use cloudcurve::generate::{curve2, GenerateParams, Shape2, Thickness};
-use cloudcurve::metrics::{compare_polylines, self_intersections_2d};
+use cloudcurve::generate::{curve2, tube3, GenerateParams, Shape2, Shape3, Synthetic, Thickness};
+use cloudcurve::metrics::{compare_polylines, self_intersections_2d, supported_span};
 use cloudcurve::reconstruct::{reconstruct, ReconstructParams};
+use cloudcurve::Point;
 
-/// Runs one case and checks the acceptance bounds of the 2D issue.
-fn check_case(shape: Shape2, n: usize, thickness: Thickness, seed: u64) -> String {
-    let syn = curve2(
-        shape,
-        &GenerateParams {
-            points: n,
-            seed,
-            thickness,
-            ..GenerateParams::default()
-        },
-    )
-    .unwrap();
-    let rec = reconstruct(&syn.points, &ReconstructParams::default()).unwrap();
+/// Reconstructs one generated cloud and checks the acceptance bounds: Hausdorff ≤ 1.0 r,
+/// mean ≤ 0.3 r, coverage ≥ 98 %, open/closed right, and (2D) no self-intersection.
+fn check<const D: usize>(
+    syn: &Synthetic<D>,
+    crossings: impl Fn(&[Point<D>], bool) -> usize,
+) -> Result<String, String> {
+    let rec = reconstruct(&syn.points, &ReconstructParams::default())
+        .map_err(|e| format!("{}: {e}", syn.name))?;
     let r = syn.mean_half_thickness;
-    let cmp = compare_polylines(&rec.samples, rec.closed, &syn.centre, syn.closed, r);
-    let crossings = self_intersections_2d(&rec.samples, rec.closed);
+    let truth = supported_span(&syn.centre, syn.closed, &syn.points);
+    let cmp = compare_polylines(&rec.samples, rec.closed, truth, syn.closed, r);
+    let x = crossings(&rec.samples, rec.closed);
     let line = format!(
-        "{:<8} n={:<6} {:<9} closed={:<5} hausdorff/r={:.3} mean/r={:.3} coverage={:.4} ctrl={} ordered={} passes={} crossings={}",
+        "{:<8} n={:<6} closed={:<5} hausdorff/r={:.3} mean/r={:.3} coverage={:.4} crossings={x}",
         syn.name,
-        n,
-        match thickness {
-            Thickness::Constant => "constant",
-            _ => "varying",
-        },
+        syn.points.len(),
         rec.closed,
         cmp.hausdorff / r,
         cmp.mean_distance / r,
         cmp.coverage,
-        rec.params.control_points,
-        rec.ordering.points.len(),
-        rec.thinning.passes.len(),
-        crossings,
     );
     println!("{line}");
-    assert_eq!(rec.closed, syn.closed, "{line}");
-    assert!(cmp.hausdorff <= 1.0 * r, "{line}");
-    assert!(cmp.mean_distance <= 0.3 * r, "{line}");
-    assert!(cmp.coverage >= 0.98, "{line}");
-    assert_eq!(crossings, 0, "{line}");
-    line
+    let ok = rec.closed == syn.closed
+        && cmp.hausdorff <= 1.0 * r
+        && cmp.mean_distance <= 0.3 * r
+        && cmp.coverage >= 0.98
+        && x == 0;
+    if ok {
+        Ok(line)
+    } else {
+        Err(line)
+    }
 }
 
-fn run_all(n: usize) {
+fn params(n: usize, thickness: Thickness) -> GenerateParams {
+    GenerateParams {
+        points: n,
+        seed: 7,
+        thickness,
+        ..GenerateParams::default()
+    }
+}
+
+const PROFILES: [Thickness; 2] = [Thickness::Constant, Thickness::Varying { ratio: 3.0 }];
+
+fn run_2d(n: usize) {
     let mut failures = Vec::new();
     for shape in Shape2::ALL {
-        for thickness in [Thickness::Constant, Thickness::Varying { ratio: 3.0 }] {
-            let r = std::panic::catch_unwind(|| check_case(shape, n, thickness, 7));
-            if let Err(e) = r {
-                failures.push(
-                    e.downcast_ref::<String>()
-                        .cloned()
-                        .unwrap_or_else(|| format!("{shape:?} panicked")),
-                );
+        for t in PROFILES {
+            let syn = curve2(shape, &params(n, t)).unwrap();
+            if let Err(e) = check(&syn, |s, c| self_intersections_2d(s, c)) {
+                failures.push(format!("{e} ({t:?})"));
             }
         }
     }
-    assert!(
-        failures.is_empty(),
-        "failed cases:\n{}",
-        failures.join("\n")
-    );
+    assert!(failures.is_empty(), "failed:\n{}", failures.join("\n"));
+}
+
+fn run_3d(n: usize) {
+    let mut failures = Vec::new();
+    for shape in Shape3::ALL {
+        for t in PROFILES {
+            let syn = tube3(shape, &params(n, t)).unwrap();
+            if let Err(e) = check(&syn, |_, _| 0) {
+                failures.push(format!("{e} ({t:?})"));
+            }
+        }
+    }
+    assert!(failures.is_empty(), "failed:\n{}", failures.join("\n"));
 }
 
 #[test]
 fn generated_2d_clouds_of_1000_points_are_reconstructed_within_bounds() {
-    run_all(1000);
+    run_2d(1000);
 }
 
 #[test]
 fn generated_2d_clouds_of_10000_points_are_reconstructed_within_bounds() {
-    run_all(10_000);
+    run_2d(10_000);
+}
+
+#[test]
+fn generated_3d_tubes_of_1000_points_are_reconstructed_within_bounds() {
+    run_3d(1000);
+}
+
+#[test]
+fn generated_3d_tubes_of_10000_points_are_reconstructed_within_bounds() {
+    run_3d(10_000);
+}
+
+#[test]
+fn a_2d_cloud_embedded_in_a_plane_of_space_gives_the_2d_curve() {
+    for shape in [Shape2::Spiral, Shape2::Ellipse] {
+        let syn = curve2(shape, &params(2000, Thickness::Varying { ratio: 3.0 })).unwrap();
+        let flat = reconstruct(&syn.points, &ReconstructParams::default()).unwrap();
+        let r = syn.mean_half_thickness;
+        // z = 0, and a plane tilted about two axes and lifted.
+        let (a, b) = (0.6f64, 0.35f64);
+        let embeddings: [Box<dyn Fn(&Point<2>) -> Point<3>>; 2] = [
+            Box::new(|p| [p[0], p[1], 0.0]),
+            Box::new(move |p| {
+                let (x, y) = (p[0], p[1] * a.cos());
+                let z = p[1] * a.sin();
+                [
+                    x * b.cos() - z * b.sin(),
+                    y,
+                    x * b.sin() + z * b.cos() + 5.0,
+                ]
+            }),
+        ];
+        for (k, embed) in embeddings.iter().enumerate() {
+            let pts: Vec<Point<3>> = syn.points.iter().map(embed).collect();
+            let rec = reconstruct(&pts, &ReconstructParams::default()).unwrap();
+            assert_eq!(rec.closed, flat.closed, "{shape:?} embedding {k}");
+            let flat3: Vec<Point<3>> = flat.samples.iter().map(embed).collect();
+            let d = compare_polylines(&rec.samples, rec.closed, &flat3, flat.closed, r);
+            assert!(
+                d.hausdorff < 0.25 * r,
+                "{shape:?} embedding {k}: {}",
+                d.hausdorff / r
+            );
+        }
+    }
 }

@@ -148,6 +148,36 @@ pub fn compare_polylines<const D: usize>(
     }
 }
 
+/// The stretch of an open `truth` polyline that the `cloud` actually samples: from the
+/// first to the last truth vertex that is the foot point of some cloud point. A closed truth
+/// is returned whole.
+///
+/// A seeded cloud can leave the last bit of a thin curve end without a single point; no method
+/// can recover a curve where there is no data, so accuracy is judged against the sampled
+/// stretch (QUALITY.md says so). Interior gaps are kept: they still count against a fit.
+pub fn supported_span<'a, const D: usize>(
+    truth: &'a [Point<D>],
+    closed: bool,
+    cloud: &[Point<D>],
+) -> &'a [Point<D>] {
+    if closed || truth.len() < 2 || cloud.is_empty() {
+        return truth;
+    }
+    let index = PolylineIndex::new(truth, false);
+    let (mut first, mut last) = (usize::MAX, 0);
+    for p in cloud {
+        if let Some(c) = index.closest(p) {
+            let v = if c.t < 0.5 { c.segment } else { c.segment + 1 };
+            first = first.min(v);
+            last = last.max(v);
+        }
+    }
+    if first >= last {
+        return truth;
+    }
+    &truth[first..=last]
+}
+
 /// Summary statistics of a list of distances.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Distances {

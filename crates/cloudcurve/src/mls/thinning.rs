@@ -15,10 +15,11 @@ use std::sync::Mutex;
 /// Parameters of the thinning; `None` fields are chosen from the cloud (DESIGN §2).
 #[derive(Debug, Clone, PartialEq)]
 pub struct ThinParams {
-    /// Initial radius `H₀`. Default: the median distance from a point to its 10th nearest
-    /// neighbour, a neighbourhood small enough for the thinnest part of the cloud.
+    /// Initial radius `H₀`. Default: 0.4 × the median radius a pilot run of Algorithm 2 with
+    /// ball neighbourhoods settles on (see `pilot_h0` in the source), so that the thinnest part
+    /// of a cloud whose thickness varies 3× still starts below its own radius.
     pub h0: Option<Real>,
-    /// Increment `ε_h` of Algorithm 2. Default `H₀ / 2`.
+    /// Increment `ε_h` of Algorithm 2. Default `H₀ / 4`.
     pub eps_h: Option<Real>,
     /// Correlation threshold `ρ₀`. Default 0.7 (the paper's Fig. 8(c)).
     pub rho0: Real,
@@ -33,9 +34,11 @@ pub struct ThinParams {
     /// The `ε*` tolerance: a point is moved in a pass only while its `ε*` exceeds it.
     /// Default: 0.1 × the median `ε*` of the first pass.
     pub tolerance: Option<Real>,
-    /// Most passes. Default 4 (the paper shows 2–3).
+    /// Most passes. Default 2, as in the paper's Figs. 10 and 12–16 ("after two iterations"):
+    /// on the generated families a third pass no longer brings the thin cloud closer to the
+    /// true curve (`examples/quality_table.rs`).
     pub max_passes: usize,
-    /// Fewest neighbours before the correlation is trusted. Default 8.
+    /// Fewest neighbours before the correlation is trusted. Default 12.
     pub min_neighbours: usize,
     /// A neighbourhood stops growing at this size. Default 3000.
     pub max_neighbours: usize,
@@ -52,8 +55,8 @@ impl Default for ThinParams {
             neighbourhood: Neighbourhood::Emst,
             weight: Weight::Cubic,
             tolerance: None,
-            max_passes: 4,
-            min_neighbours: 8,
+            max_passes: 2,
+            min_neighbours: 12,
             max_neighbours: 3000,
         }
     }
@@ -147,6 +150,73 @@ impl ScratchPool {
         let mut guard = self.slots[slot].lock().unwrap_or_else(|p| p.into_inner());
         f(&mut guard)
     }
+}
+
+/// Share of the pilot radius used as `H₀`: the thinnest parts of a cloud whose thickness
+/// varies 3× along the curve need about 0.5 of the median radius; 0.4 leaves room for more.
+const PILOT_SHARE: Real = 0.4;
+
+/// Number of points the pilot looks at (chosen by a hash of their coordinates, so the choice
+/// does not depend on the order of the points).
+const PILOT_POINTS: usize = 1000;
+
+/// The automatic `H₀`: a pilot run of Algorithm 2 with plain ball neighbourhoods, from the
+/// distance to the 10th nearest neighbour, on about [`PILOT_POINTS`] points; `H₀` is
+/// [`PILOT_SHARE`] of the median radius at which their neighbourhoods reach `ρ₀`.
+///
+/// Starting the EMST walks of the real passes from a radius tied to the point spacing instead
+/// (a few spacings) lets a short EMST branch along the cloud's edge pass for an elongated
+/// neighbourhood (ρ ≥ ρ₀ with a handful of points), and such points are never moved; a start
+/// tied to the thickness avoids that and saves most of the growth steps.
+fn pilot_h0<const D: usize>(
+    points: &[Point<D>],
+    index: &NeighbourIndex<D>,
+    params: &ThinParams,
+    h_max: Real,
+    diagonal: Real,
+) -> Real {
+    let n = points.len();
+    let d10 = median_kth_neighbour_distance(index, points, 10.min(n - 1), 20_000);
+    if d10 <= 0.0 {
+        // Heavy duplication: fall back to a share of the extent.
+        return (diagonal / 100.0).max(Real::MIN_POSITIVE);
+    }
+    let threshold = if n <= PILOT_POINTS {
+        u64::MAX
+    } else {
+        (u64::MAX / n as u64) * PILOT_POINTS as u64
+    };
+    let chosen: Vec<usize> = (0..n)
+        .filter(|&i| coordinate_hash(&points[i]) <= threshold)
+        .collect();
+    let search = RadiusSearch {
+        h0: d10,
+        eps_h: 0.5 * d10,
+        rho0: params.rho0,
+        h_max: h_max.max(d10),
+        min_neighbours: params.min_neighbours.max(12),
+        max_neighbours: params.max_neighbours,
+        adaptive: true,
+    };
+    let conn = Connectivity::Ball(index);
+    let pool = ScratchPool::new(n);
+    let radii: Vec<Real> = chosen
+        .par_iter()
+        .map(|&i| pool.with(|c| collect_adaptive(c, points, &conn, i, &search, d10).h))
+        .collect();
+    (PILOT_SHARE * median(radii)).max(d10)
+}
+
+/// A hash of a point's coordinate bits (SplitMix64 finaliser over each coordinate).
+fn coordinate_hash<const D: usize>(p: &Point<D>) -> u64 {
+    let mut h: u64 = 0x9E37_79B9_7F4A_7C15;
+    for c in p {
+        let mut z = h ^ (c + 0.0).to_bits();
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        h = z ^ (z >> 31);
+    }
+    h
 }
 
 fn median(mut v: Vec<Real>) -> Real {
@@ -256,20 +326,13 @@ pub fn thin<const D: usize>(points: &[Point<D>], params: &ThinParams) -> Result<
     let diagonal = bbox.diagonal();
     let index = NeighbourIndex::new(points)?;
     let spacing = median_kth_neighbour_distance(&index, points, 1, 20_000);
+    let h_max = params.h_max.unwrap_or(0.2 * diagonal);
     let h0 = match params.h0 {
         Some(h) => h,
-        None => {
-            let d10 = median_kth_neighbour_distance(&index, points, 10.min(n - 1), 20_000);
-            if d10 > 0.0 {
-                d10
-            } else {
-                // Heavy duplication: fall back to a share of the extent.
-                (diagonal / 100.0).max(Real::MIN_POSITIVE)
-            }
-        }
+        None => pilot_h0(points, &index, params, h_max, diagonal),
     };
-    let h_max = params.h_max.unwrap_or((0.2 * diagonal).max(2.0 * h0));
-    let eps_h = params.eps_h.unwrap_or(0.5 * h0);
+    let h_max = h_max.max(2.0 * h0);
+    let eps_h = params.eps_h.unwrap_or(0.25 * h0);
     let mut resolved = ResolvedThinParams {
         h0,
         eps_h,
