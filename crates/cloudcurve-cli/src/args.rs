@@ -101,7 +101,7 @@ pub struct ReconstructArgs {
     /// Number of control points [default: fewest meeting --fit-tolerance].
     #[arg(long, help_heading = "Ordering and fit")]
     pub control_points: Option<usize>,
-    /// Largest distance of an ordered point from the curve [default: 0.25 × half-thickness].
+    /// Largest RMS distance of the fit points from the curve [default: max(0.05 × half-thickness, thin-cloud residual)].
     #[arg(long, help_heading = "Ordering and fit")]
     pub fit_tolerance: Option<f64>,
     /// Force a closed curve.

@@ -30,7 +30,7 @@ fn row<const D: usize>(
     let truth = supported_span(&syn.centre, syn.closed, &syn.points);
     let c = compare_polylines(&rec.samples, rec.closed, truth, syn.closed, r);
     println!(
-        "| {} | {} | {} | {} | {:.3} | {:.3} | {:.4} | {} | {} | {} | {} | {:.2} |",
+        "| {} | {} | {} | {} | {:.3} | {:.3} | {:.4} | {} | {} | {} | {} | {:.2} | {:.4} {:.4} |",
         syn.name,
         n,
         thick,
@@ -46,7 +46,9 @@ fn row<const D: usize>(
         rec.ordering.points.len(),
         rec.params.control_points,
         rec.thinning.passes.len(),
-        secs
+        secs,
+        rec.ordering.fit_noise / r,
+        rec.params.fit_tolerance / r
     );
 }
 
@@ -62,6 +64,10 @@ fn main() {
     };
     println!("| shape | n | thickness | open/closed right | Hausdorff / r | mean / r | coverage | self-intersections | ordered | control points | passes | seconds |");
     println!("|---|---|---|---|---|---|---|---|---|---|---|---|");
+    let seed: u64 = std::env::var("SEED")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(7);
     for &n in &sizes {
         for (thick, th) in [
             ("constant", Thickness::Constant),
@@ -69,7 +75,7 @@ fn main() {
         ] {
             let p = GenerateParams {
                 points: n,
-                seed: 7,
+                seed,
                 thickness: th,
                 ..GenerateParams::default()
             };

@@ -40,11 +40,16 @@ pub struct Ordering<const D: usize> {
     pub points: Vec<Point<D>>,
     /// Index of each ordered point in the thin cloud (= in the input).
     pub indices: Vec<u32>,
-    /// The points the curve is fitted to: for each step of the walk, the centroid of the thin
-    /// points it consumed (a local average across the cloud's residual width) moved onto the
+    /// The points the curve is fitted to: for each step of the walk, the centroids of the thin
+    /// points it consumed, in bins of width `h/2` along the local line (local averages across
+    /// the cloud's residual width, about two per step), each moved onto the
     /// local quadratic of the thin cloud (which removes the centroid's inward bias on curved
-    /// parts), in walk order, plus for an open curve the furthest thin point at each end.
+    /// parts), in walk order, plus for an open curve the furthest thin point at each end
+    /// (projected the same way).
     pub fit_points: Vec<Point<D>>,
+    /// Estimated standard deviation of the fit points about the thin cloud's local curves
+    /// (median over the fit points of `1.25 ε* / √n` for the `n` thin points around each).
+    pub fit_noise: Real,
     /// Whether the walk came back to its start: a closed curve.
     pub closed: bool,
     /// The start point of the walk.
@@ -54,6 +59,8 @@ pub struct Ordering<const D: usize> {
 }
 
 const FREE: u32 = u32::MAX;
+/// Bins along the local line over `[−h, h]` in which a step's consumed points are averaged.
+const BINS: usize = 4;
 /// Cosine of the half-angle of the cone searched when bridging a gap (35°).
 const BRIDGE_COS: Real = 0.819_152_044;
 
@@ -139,10 +146,10 @@ impl<const D: usize> Walker<'_, D> {
     /// Moves `p` onto the local weighted quadratic of the thin points within `h` (one MLS step
     /// centred at `p`). A centroid of the points around an arc lies inside the arc by about
     /// `h²/(6R)`; the quadratic removes that bias while keeping the averaging.
-    fn onto_local_quadratic(&mut self, p: &Point<D>) -> Point<D> {
+    fn onto_local_quadratic(&mut self, p: &Point<D>) -> (Point<D>, Option<Real>) {
         self.gather(p);
         if self.ball.len() < 3 {
-            return *p;
+            return (*p, None);
         }
         let mut local = Vec::with_capacity(self.ball.len() + 1);
         local.push(*p);
@@ -151,8 +158,13 @@ impl<const D: usize> Walker<'_, D> {
             .map(|k| (k as u32, dist(&local[k], p)))
             .collect();
         match mls_step(&local, &members, self.h, Weight::Cubic) {
-            Some(step) if dist(&step.moved, p) < self.h => step.moved,
-            _ => *p,
+            // ε* is a mean absolute residual: ×1.25 gives a standard deviation for Gaussian
+            // scatter, and the average over the ball divides it by √n.
+            Some(step) if dist(&step.moved, p) < self.h => (
+                step.moved,
+                Some(1.25 * step.error / (local.len() as Real).sqrt()),
+            ),
+            _ => (*p, None),
         }
     }
 
@@ -218,8 +230,9 @@ impl<const D: usize> Walker<'_, D> {
                 self.ball = keep;
             }
             *step_id += 1;
-            let mut sum = [0.0; D];
-            let mut count = 0usize;
+            // Centroids of the consumed points in bins of width h/2 along the line: about two
+            // fit points per step, each an average across the thin cloud's residual width.
+            let mut bins = [([0.0; D], 0usize); BINS];
             let mut extreme = (0.0, c);
             for &j in &self.ball {
                 if self.consumed[j] != FREE {
@@ -229,18 +242,20 @@ impl<const D: usize> Walker<'_, D> {
                 let along = dot(&v, &line);
                 if !first_step || along >= 0.0 {
                     self.consumed[j] = *step_id;
-                    count += 1;
-                    for k in 0..D {
-                        sum[k] += v[k];
-                    }
+                    let b = (((along / self.h + 1.0) * 0.5 * BINS as Real)
+                        .floor()
+                        .max(0.0) as usize)
+                        .min(BINS - 1);
+                    bins[b].0 = add(&bins[b].0, &v);
+                    bins[b].1 += 1;
                     if along > extreme.0 {
                         extreme = (along, self.pts[j]);
                     }
                 }
             }
-            if count > 0 {
+            for (sum, count) in bins.iter().filter(|b| b.1 > 0) {
                 walk.centroids
-                    .push(add(&c, &scale(&sum, 1.0 / count as Real)));
+                    .push(add(&c, &scale(sum, 1.0 / *count as Real)));
             }
             first_step = false;
             let Some((_, next)) = best else {
@@ -389,18 +404,26 @@ fn attempt<const D: usize>(w: &mut Walker<'_, D>, start: usize) -> Ordering<D> {
     if !closed {
         fit_points.push(forward.end);
     }
-    let last = fit_points.len().saturating_sub(1);
-    for (k, p) in fit_points.iter_mut().enumerate() {
-        // End points of an open curve stay where the data ends.
-        if closed || (k != 0 && k != last) {
-            *p = w.onto_local_quadratic(p);
-        }
+    let mut noise = Vec::with_capacity(fit_points.len());
+    for p in fit_points.iter_mut() {
+        // The projection moves a point across the local line only, so the ends keep their
+        // reach along the curve while losing their sideways scatter.
+        let (q, sigma) = w.onto_local_quadratic(p);
+        *p = q;
+        noise.extend(sigma);
     }
+    let fit_noise = if noise.is_empty() {
+        0.0
+    } else {
+        let mid = noise.len() / 2;
+        *noise.select_nth_unstable_by(mid, |a, b| a.total_cmp(b)).1
+    };
     let unvisited = w.consumed.iter().filter(|&&c| c == FREE).count();
     Ordering {
         points: indices.iter().map(|&i| thin[i as usize]).collect(),
         indices,
         fit_points,
+        fit_noise,
         closed,
         start,
         unvisited,

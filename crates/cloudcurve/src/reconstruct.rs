@@ -1,6 +1,6 @@
 //! The whole pipeline: cloud → thin cloud → ordered points → B-spline (paper §2–§5).
 
-use crate::bspline::{fit, BSpline, Fit, FitParams};
+use crate::bspline::{fit, BSpline, Fit, FitParams, ToleranceCriterion};
 use crate::error::{Error, Result};
 use crate::mls::{thin, ThinParams, Thinning};
 use crate::ordering::{order, OrderParams, Ordering};
@@ -22,8 +22,8 @@ pub struct ReconstructParams {
     pub degree: usize,
     /// Fixed number of control points; `None` = the fewest meeting `fit_tolerance`.
     pub control_points: Option<usize>,
-    /// Largest distance of an ordered point from the curve when the number of control points
-    /// is automatic. Default 0.25 × the estimated mean half-thickness.
+    /// Largest RMS distance of the fit points from the curve when the number of control points
+    /// is automatic. Default: see [`resolve_fit_tolerance`].
     pub fit_tolerance: Option<Real>,
     /// Force an open (`Some(false)`) or closed (`Some(true)`) curve; `None` = detect.
     pub closed: Option<bool>,
@@ -122,6 +122,15 @@ pub fn resolve_order_radius(median_radius: Real, spacing: Real, h0: Real) -> Rea
     } else {
         h0
     }
+}
+
+/// The fit tolerance used when none is given, on the **RMS** distance of the fit points: 0.05 ×
+/// the estimated half-thickness, but not below the thin cloud's own residual (the median `ε*`
+/// of the last pass). A sparse cloud thins into a slightly wavy curve; asking the spline to
+/// follow it closer than that waviness buys control points that model noise and can tie
+/// small loops.
+pub fn resolve_fit_tolerance(half_thickness: Real, spacing: Real, residual: Real) -> Real {
+    (0.05 * half_thickness.max(spacing)).max(residual)
 }
 
 fn translate_curve<const D: usize>(curve: &BSpline<D>, by: &Point<D>) -> Result<BSpline<D>> {
@@ -223,9 +232,10 @@ pub fn reconstruct<const D: usize>(
     }
 
     let t = Instant::now();
-    let fit_tolerance = params
-        .fit_tolerance
-        .unwrap_or(0.1 * thinning.half_thickness.max(thinning.spacing));
+    let residual = thinning.passes.last().map_or(0.0, |p| p.median_error);
+    let fit_tolerance = params.fit_tolerance.unwrap_or_else(|| {
+        resolve_fit_tolerance(thinning.half_thickness, thinning.spacing, residual)
+    });
     // An automatic count stops at half the fit points: beyond that a least-squares spline
     // follows the noise of individual points and its normal equations degrade.
     let m = ordering.fit_points.len();
@@ -235,6 +245,7 @@ pub fn reconstruct<const D: usize>(
         tolerance: fit_tolerance,
         closed,
         max_control_points: Some((m / 2).max(params.degree + 1)),
+        criterion: ToleranceCriterion::Rms,
         ..FitParams::default()
     };
     let mut fitted = fit(&ordering.fit_points, &fit_params)?;

@@ -29,6 +29,10 @@ pub struct FitParams {
     /// units. Default `1e-3`; the reconstruction pipeline sets it from the cloud's thickness.
     /// Ignored when [`FitParams::control_points`] is fixed.
     pub tolerance: Real,
+    /// Which distance statistic must meet [`FitParams::tolerance`] when the count is
+    /// automatic: the largest (default, the CAD meaning of a fit tolerance) or the RMS, which
+    /// one stray point cannot drive to the control-point cap.
+    pub criterion: ToleranceCriterion,
     /// Fit a closed (periodic) curve through points that go once around a loop; the first
     /// point is not repeated at the end (if it is, the repeat is dropped). Default `false`.
     pub closed: bool,
@@ -51,6 +55,7 @@ impl Default for FitParams {
             degree: 2,
             control_points: None,
             tolerance: 1e-3,
+            criterion: ToleranceCriterion::Max,
             closed: false,
             max_control_points: None,
             smoothing: 0.0,
@@ -69,6 +74,12 @@ impl FitParams {
         self.control_points = control_points;
         self
     }
+    /// Sets [`FitParams::criterion`].
+    pub fn with_criterion(mut self, criterion: ToleranceCriterion) -> Self {
+        self.criterion = criterion;
+        self
+    }
+
     /// Sets [`FitParams::tolerance`].
     pub fn with_tolerance(mut self, tolerance: Real) -> Self {
         self.tolerance = tolerance;
@@ -254,7 +265,7 @@ pub fn fit<const D: usize>(points: &[Point<D>], params: &FitParams) -> Result<Fi
             }
             problem.trial(n)?
         }
-        None => problem.search(lo, hi, tol)?,
+        None => problem.search(lo, hi, tol, params.criterion)?,
     };
 
     // Map back to the data's coordinates.
@@ -279,7 +290,10 @@ pub fn fit<const D: usize>(points: &[Point<D>], params: &FitParams) -> Result<Fi
         rms_error: errors.rms * radius,
         mean_error: errors.mean * radius,
         control_points: n,
-        tolerance_met: max_error <= params.tolerance,
+        tolerance_met: match params.criterion {
+            ToleranceCriterion::Max => max_error,
+            ToleranceCriterion::Rms => errors.rms * radius,
+        } <= params.tolerance,
     })
 }
 
@@ -365,13 +379,26 @@ impl<const D: usize> Problem<'_, D> {
 
     /// The smallest count in `[lo, hi]` meeting `tol` (doubling, then bisection), or the best
     /// tried.
-    fn search(&self, lo: usize, hi: usize, tol: Real) -> Result<Trial<D>> {
+    fn search(
+        &self,
+        lo: usize,
+        hi: usize,
+        tol: Real,
+        criterion: ToleranceCriterion,
+    ) -> Result<Trial<D>> {
+        let stat = |e: &Errors| match criterion {
+            ToleranceCriterion::Max => e.max,
+            ToleranceCriterion::Rms => e.rms,
+        };
         let mut best: Option<Trial<D>> = None;
         let mut last_err = None;
         let mut try_n = |n: usize, best: &mut Option<Trial<D>>| -> Option<Trial<D>> {
             match self.trial(n) {
                 Ok(t) => {
-                    if best.as_ref().is_none_or(|b| t.errors.max < b.errors.max) {
+                    if best
+                        .as_ref()
+                        .is_none_or(|b| stat(&t.errors) < stat(&b.errors))
+                    {
                         *best = Some(t.clone());
                     }
                     Some(t)
@@ -382,7 +409,7 @@ impl<const D: usize> Problem<'_, D> {
                 }
             }
         };
-        let meets = |t: &Option<Trial<D>>| t.as_ref().is_some_and(|t| t.errors.max <= tol);
+        let meets = |t: &Option<Trial<D>>| t.as_ref().is_some_and(|t| stat(&t.errors) <= tol);
         let mut fail = None;
         let mut ok: Option<Trial<D>> = None;
         let mut n = lo;
@@ -418,6 +445,18 @@ impl<const D: usize> Problem<'_, D> {
             }
         }
     }
+}
+
+/// The statistic of the point-to-curve distances that an automatic control-point count must
+/// bring within the tolerance.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ToleranceCriterion {
+    /// The largest distance.
+    #[default]
+    Max,
+    /// The root-mean-square distance.
+    Rms,
 }
 
 /// Max, RMS and mean distance of `points` to `curve`, by projection.

@@ -35,7 +35,7 @@ mod fit;
 mod knots;
 
 pub use evaluate::Projector;
-pub use fit::{fit, Fit, FitParams};
+pub use fit::{fit, Fit, FitParams, ToleranceCriterion};
 
 use crate::error::{Error, Result};
 use crate::point::{dist, Point, Real};
