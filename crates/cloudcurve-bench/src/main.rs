@@ -60,6 +60,11 @@ struct Args {
     #[arg(long)]
     workdir: Option<PathBuf>,
 
+    /// Measure nothing: print the tables of earlier `--out` files (several are merged in
+    /// order), e.g. of runs interrupted or split by size.
+    #[arg(long, value_name = "RESULTS.json", num_args = 1..)]
+    from_json: Vec<PathBuf>,
+
     /// Child mode: measure one cloud file and print the result as JSON on stdout.
     #[arg(long, hide = true)]
     single: bool,
@@ -89,6 +94,23 @@ fn main() -> Result<()> {
         };
         let r = single::run(&job)?;
         println!("{}", serde_json::to_string(&r)?);
+        return Ok(());
+    }
+    if !args.from_json.is_empty() {
+        let mut cases: Vec<Case> = Vec::new();
+        for path in &args.from_json {
+            let text = std::fs::read_to_string(path)
+                .with_context(|| format!("reading {}", path.display()))?;
+            cases.extend(serde_json::from_str::<Vec<Case>>(&text)?);
+        }
+        cases.sort_by(|a, b| {
+            (a.dimension, &a.shape, a.points).cmp(&(b.dimension, &b.shape, b.points))
+        });
+        let md = report::markdown(&cases);
+        print!("{md}");
+        if let Some(path) = &args.markdown {
+            std::fs::write(path, &md).with_context(|| format!("writing {}", path.display()))?;
+        }
         return Ok(());
     }
     run_all(&args)

@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# Reproduces every figure of BENCHMARKS.md: the per-stage harness (cloudcurve-bench) and the
+# side-by-side comparison with other tools (bench/compare.py), in one run on one machine.
+#
+#   bench/run.sh                      # everything (long: 10^6 points in 2D and 3D)
+#   SIZES=10000,100000 bench/run.sh   # per-stage sizes
+#   COMPARE_SIZES=10000 bench/run.sh  # comparison sizes
+#   SKIP_STAGES=1 / SKIP_COMPARE=1    # one half only
+#
+# Installs nothing but registry packages: numpy, scipy, scikit-image, scikit-learn, prinpy and
+# pcurvepy2 from PyPI into target/bench-venv. Results go to bench/results/.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+SIZES=${SIZES:-10000,100000,1000000}
+DIMS=${DIMS:-2,3}
+COMPARE_SIZES=${COMPARE_SIZES:-10000,100000,1000000}
+TIMEOUT_S=${TIMEOUT_S:-1800}
+CAP_S=${CAP_S:-120}
+OUT=bench/results
+mkdir -p "$OUT"
+
+{
+  echo "# machine, $(date -u +%Y-%m-%dT%H:%MZ)"
+  echo "nproc: $(nproc)"
+  grep -m1 'model name' /proc/cpuinfo || true
+  free -h
+  echo "load average: $(cut -d' ' -f1-3 /proc/loadavg)"
+  rustc --version
+} > "$OUT/machine.txt"
+
+cargo build --release -p cloudcurve-cli -p cloudcurve-bench
+
+if [[ -z "${SKIP_STAGES:-}" ]]; then
+  target/release/cloudcurve-bench --sizes "$SIZES" --dims "$DIMS" --timeout-s "$TIMEOUT_S" \
+    --out "$OUT/stages.json" --markdown "$OUT/stages.md"
+fi
+
+if [[ -z "${SKIP_COMPARE:-}" ]]; then
+  VENV=target/bench-venv
+  if [[ ! -x "$VENV/bin/python" ]]; then
+    python3 -m venv "$VENV"
+  fi
+  "$VENV/bin/pip" install --quiet --upgrade pip
+  "$VENV/bin/pip" install --quiet numpy 'scipy>=1.15' scikit-image scikit-learn pcurvepy2
+  # prinpy is optional: the comparison reports it as failed when it is missing.
+  "$VENV/bin/pip" install --quiet prinpy || echo "run.sh: prinpy did not install" >&2
+  "$VENV/bin/pip" freeze > "$OUT/python-packages.txt"
+  "$VENV/bin/python" bench/compare.py --cloudcurve target/release/cloudcurve \
+    --sizes "$COMPARE_SIZES" --cap "$CAP_S" --cloudcurve-cap "$TIMEOUT_S" \
+    --out "$OUT/compare.json" --markdown "$OUT/compare.md"
+fi
