@@ -4,6 +4,9 @@ use crate::single::SingleResult;
 use serde::{Deserialize, Serialize};
 use std::fmt::Write;
 
+/// A table row's label and how to print its cell for one result.
+type Cell = Box<dyn Fn(&SingleResult) -> String>;
+
 /// The outcome of one (dimension, shape, size) case.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Case {
@@ -96,7 +99,7 @@ pub fn markdown(cases: &[Case]) -> String {
             .filter_map(|c| c.result.as_ref().map(|r| r.passes.len()))
             .max()
             .unwrap_or(0);
-        let mut rows: Vec<(String, Box<dyn Fn(&SingleResult) -> String>)> = vec![
+        let mut rows: Vec<(String, Cell)> = vec![
             (
                 "read (file → points)".into(),
                 Box::new(|r| cell(Some(r.read))),

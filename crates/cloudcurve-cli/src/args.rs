@@ -17,11 +17,14 @@ pub struct Cli {
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// Thin a point cloud, order it and fit a B-spline; write the result as JSON.
-    #[command(after_help = "EXAMPLES:\n  \
+    #[command(
+        allow_negative_numbers = true,
+        after_help = "EXAMPLES:\n  \
         cloudcurve reconstruct data/spiral.xyz -o out/spiral.json --svg out/spiral.svg\n  \
         cloudcurve reconstruct scan.ply -o scan.json --rho0 0.8 --control-points 40\n  \
-        cat cloud.csv | cloudcurve reconstruct - -o result.json --fixed-h --h0 1.0")]
-    Reconstruct(ReconstructArgs),
+        cat cloud.csv | cloudcurve reconstruct - -o result.json --fixed-h --h0 1.0"
+    )]
+    Reconstruct(Box<ReconstructArgs>),
     /// Write a seeded synthetic cloud with its true centre curve (paper §5).
     #[command(after_help = "EXAMPLES:\n  \
         cloudcurve generate spiral -n 1000 --seed 1 -o spiral.xyz --truth spiral-centre.xyz\n  \
@@ -91,6 +94,9 @@ pub struct ReconstructArgs {
     /// A neighbourhood stops growing at this many points.
     #[arg(long, default_value_t = 3000, help_heading = "Thinning")]
     pub max_neighbours: usize,
+    /// Larger clouds are thinned against an order-independent subsample of this many points.
+    #[arg(long, default_value_t = 10_000, help_heading = "Thinning")]
+    pub work_points: usize,
 
     /// Ordering ball radius h (§5) [default: estimated half-thickness].
     #[arg(long, help_heading = "Ordering and fit")]

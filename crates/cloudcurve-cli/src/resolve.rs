@@ -20,6 +20,7 @@ pub fn reconstruct_params(a: &ReconstructArgs) -> Result<ReconstructParams> {
         max_passes: a.passes,
         min_neighbours: a.min_neighbours,
         max_neighbours: a.max_neighbours,
+        work_points: a.work_points,
     };
     Ok(ReconstructParams {
         thin,

@@ -4,6 +4,7 @@
 //! ```sh
 //! cargo run --release -p cloudcurve --example quality_table            # 1000 and 10000 points
 //! cargo run --release -p cloudcurve --example quality_table -- 100000  # other sizes
+//! SEED=3 cargo run --release -p cloudcurve --example quality_table      # another seed
 //! ```
 
 use cloudcurve::generate::{curve2, tube3, GenerateParams, Shape2, Shape3, Synthetic, Thickness};
@@ -30,7 +31,7 @@ fn row<const D: usize>(
     let truth = supported_span(&syn.centre, syn.closed, &syn.points);
     let c = compare_polylines(&rec.samples, rec.closed, truth, syn.closed, r);
     println!(
-        "| {} | {} | {} | {} | {:.3} | {:.3} | {:.4} | {} | {} | {} | {} | {:.2} | {:.4} {:.4} |",
+        "| {} | {} | {} | {} | {:.3} | {:.3} | {:.4} | {} | {} | {} | {} | {:.2} |",
         syn.name,
         n,
         thick,
@@ -47,8 +48,6 @@ fn row<const D: usize>(
         rec.params.control_points,
         rec.thinning.passes.len(),
         secs,
-        rec.ordering.fit_noise / r,
-        rec.params.fit_tolerance / r
     );
 }
 

@@ -12,7 +12,12 @@ use crate::rng::Rng;
 pub struct OrderParams {
     /// Ball radius `h`: the walk steps to the furthest point ahead within `h`.
     pub h: Real,
-    /// Seed choosing the start point (when `start` is `None`).
+    /// Seed choosing the start point (when `start` is `None`). Seed 0 starts at the thin point
+    /// furthest from the cloud's centroid (moved onto the body of the cloud): a choice that
+    /// does not depend on the order of the points or on where the cloud sits, so shuffled,
+    /// moved, turned or scaled clouds give the same curve. Other seeds start at a seeded
+    /// random point. Either way, further seeded starts are tried when a walk leaves more than
+    /// 1% of the cloud unvisited.
     pub seed: u64,
     /// Explicit start point index.
     pub start: Option<usize>,
@@ -151,18 +156,17 @@ impl<const D: usize> Walker<'_, D> {
         if self.ball.len() < 3 {
             return (*p, None);
         }
-        let mut local = Vec::with_capacity(self.ball.len() + 1);
-        local.push(*p);
-        local.extend(self.ball.iter().map(|&j| self.pts[j]));
-        let members: Vec<(u32, Real)> = (0..local.len())
-            .map(|k| (k as u32, dist(&local[k], p)))
+        let members: Vec<(u32, Real)> = self
+            .ball
+            .iter()
+            .map(|&j| (j as u32, dist(&self.pts[j], p)))
             .collect();
-        match mls_step(&local, &members, self.h, Weight::Cubic) {
+        match mls_step(self.pts, p, &members, self.h, Weight::Cubic) {
             // ε* is a mean absolute residual: ×1.25 gives a standard deviation for Gaussian
             // scatter, and the average over the ball divides it by √n.
             Some(step) if dist(&step.moved, p) < self.h => (
                 step.moved,
-                Some(1.25 * step.error / (local.len() as Real).sqrt()),
+                Some(1.25 * step.error / (members.len() as Real).sqrt()),
             ),
             _ => (*p, None),
         }
@@ -333,7 +337,10 @@ pub fn order<const D: usize>(thin: &[Point<D>], params: &OrderParams) -> Result<
         }
         None => {
             let mut rng = Rng::new(params.seed);
-            for _ in 0..RETRIES {
+            if params.seed == 0 {
+                starts.push(w.settle(furthest_from_centroid(thin)));
+            }
+            while starts.len() < RETRIES {
                 let s = rng.below(n);
                 starts.push(w.settle(s));
             }
@@ -355,6 +362,64 @@ pub fn order<const D: usize>(thin: &[Point<D>], params: &OrderParams) -> Result<
         }
     }
     Ok(best.expect("at least one start"))
+}
+
+/// Drops fit points that do not advance: hooks (a point the path reaches and leaves in
+/// opposite directions, which would tie a loop into the curve), then points closer than
+/// `min_step` to the last kept one. The end points of an open curve are kept.
+fn tidy<const D: usize>(pts: Vec<Point<D>>, closed: bool, min_step: Real) -> Vec<Point<D>> {
+    let m = pts.len();
+    if m < 4 {
+        return pts;
+    }
+    let hook = |k: usize| -> bool {
+        let (prev, next) = if closed {
+            ((k + m - 1) % m, (k + 1) % m)
+        } else if k == 0 || k == m - 1 {
+            return false;
+        } else {
+            (k - 1, k + 1)
+        };
+        dot(&sub(&pts[k], &pts[prev]), &sub(&pts[next], &pts[k])) < 0.0
+    };
+    let unhooked: Vec<Point<D>> = (0..m).filter(|&k| !hook(k)).map(|k| pts[k]).collect();
+    let m = unhooked.len();
+    let mut kept: Vec<Point<D>> = Vec::with_capacity(m);
+    for (k, p) in unhooked.iter().enumerate() {
+        let close = |kept: &[Point<D>]| kept.last().is_some_and(|l| dist(l, p) < min_step);
+        if !closed && k == m - 1 {
+            // The last point of an open curve always stays; a close neighbour makes way.
+            while kept.len() > 1 && close(&kept) {
+                kept.pop();
+            }
+            kept.push(*p);
+        } else if !close(&kept) {
+            kept.push(*p);
+        }
+    }
+    if closed {
+        while kept.len() > 3 && dist(&kept[0], &kept[kept.len() - 1]) < min_step {
+            kept.pop();
+        }
+    }
+    kept
+}
+
+/// The point furthest from the centroid (the smallest index among exact ties).
+fn furthest_from_centroid<const D: usize>(pts: &[Point<D>]) -> usize {
+    let mut c = [0.0; D];
+    for p in pts {
+        c = add(&c, p);
+    }
+    let c = scale(&c, 1.0 / pts.len() as Real);
+    let mut best = (Real::NEG_INFINITY, 0);
+    for (i, p) in pts.iter().enumerate() {
+        let d = dist(p, &c);
+        if d > best.0 {
+            best = (d, i);
+        }
+    }
+    best.1
 }
 
 /// Starts tried by [`order`] before it settles for the walk that visits the most points.
@@ -412,6 +477,7 @@ fn attempt<const D: usize>(w: &mut Walker<'_, D>, start: usize) -> Ordering<D> {
         *p = q;
         noise.extend(sigma);
     }
+    let fit_points = tidy(fit_points, closed, 0.25 * w.h);
     let fit_noise = if noise.is_empty() {
         0.0
     } else {

@@ -4,7 +4,7 @@ use crate::bspline::{fit, BSpline, Fit, FitParams, ToleranceCriterion};
 use crate::error::{Error, Result};
 use crate::mls::{thin, ThinParams, Thinning};
 use crate::ordering::{order, OrderParams, Ordering};
-use crate::point::{add, validate_finite, Aabb, Point, Real};
+use crate::point::{add, dot, sub, validate_finite, Aabb, Point, Real};
 use serde::Serialize;
 use std::time::Instant;
 
@@ -125,12 +125,73 @@ pub fn resolve_order_radius(median_radius: Real, spacing: Real, h0: Real) -> Rea
 }
 
 /// The fit tolerance used when none is given, on the **RMS** distance of the fit points: 0.05 ×
-/// the estimated half-thickness, but not below the thin cloud's own residual (the median `ε*`
-/// of the last pass). A sparse cloud thins into a slightly wavy curve; asking the spline to
+/// the estimated half-thickness, but not below the fit points' own roughness (see
+/// [`roughness`]). A sparse cloud thins into a slightly wavy curve; asking the spline to
 /// follow it closer than that waviness buys control points that model noise and can tie
 /// small loops.
-pub fn resolve_fit_tolerance(half_thickness: Real, spacing: Real, residual: Real) -> Real {
-    (0.05 * half_thickness.max(spacing)).max(residual)
+pub fn resolve_fit_tolerance(half_thickness: Real, spacing: Real, roughness: Real) -> Real {
+    (0.05 * half_thickness.max(spacing)).max(roughness)
+}
+
+/// Median distance of each fit point from the least-squares parabola through it and its two
+/// neighbours on either side (in their principal frame): the scatter of the fit points at the
+/// scale of a few steps, with curvature taken out. Zero for fewer than five points.
+pub fn roughness<const D: usize>(pts: &[Point<D>], closed: bool) -> Real {
+    let m = pts.len();
+    if m < 5 {
+        return 0.0;
+    }
+    let mut r = Vec::with_capacity(m);
+    let range: Box<dyn Iterator<Item = usize>> = if closed {
+        Box::new(0..m)
+    } else {
+        Box::new(2..m - 2)
+    };
+    for k in range {
+        let win: [Point<D>; 5] = std::array::from_fn(|j| pts[(k + m + j - 2) % m]);
+        let mean = win
+            .iter()
+            .fold([0.0; D], |a, p| add(&a, p))
+            .map(|c| c / 5.0);
+        let mut cov = [[0.0; D]; D];
+        for p in &win {
+            let v = sub(p, &mean);
+            for a in 0..D {
+                for b in 0..D {
+                    cov[a][b] += v[a] * v[b];
+                }
+            }
+        }
+        let e = crate::linalg::symmetric_eigen(&cov);
+        let mut ata = [[0.0; 3]; 3];
+        let mut atb = [0.0; 3];
+        for p in &win {
+            let v = sub(p, &mean);
+            let (x, y) = (dot(&v, &e.vectors[0]), dot(&v, &e.vectors[1]));
+            let row = [x * x, x, 1.0];
+            for a in 0..3 {
+                for b in 0..3 {
+                    ata[a][b] += row[a] * row[b];
+                }
+                atb[a] += row[a] * y;
+            }
+        }
+        let Some([qa, qb, qc]) = crate::linalg::solve3(&ata, &atb) else {
+            continue;
+        };
+        let v = sub(&win[2], &mean);
+        let (x, y) = (dot(&v, &e.vectors[0]), dot(&v, &e.vectors[1]));
+        let mut d2 = ((qa * x + qb) * x + qc - y).powi(2);
+        for axis in e.vectors.iter().skip(2) {
+            d2 += dot(&v, axis).powi(2);
+        }
+        r.push(d2.sqrt());
+    }
+    if r.is_empty() {
+        return 0.0;
+    }
+    let mid = r.len() / 2;
+    *r.select_nth_unstable_by(mid, |a, b| a.total_cmp(b)).1
 }
 
 fn translate_curve<const D: usize>(curve: &BSpline<D>, by: &Point<D>) -> Result<BSpline<D>> {
@@ -232,7 +293,7 @@ pub fn reconstruct<const D: usize>(
     }
 
     let t = Instant::now();
-    let residual = thinning.passes.last().map_or(0.0, |p| p.median_error);
+    let residual = roughness(&ordering.fit_points, closed);
     let fit_tolerance = params.fit_tolerance.unwrap_or_else(|| {
         resolve_fit_tolerance(thinning.half_thickness, thinning.spacing, residual)
     });

@@ -53,6 +53,9 @@ fn params(n: usize, thickness: Thickness) -> GenerateParams {
     }
 }
 
+/// A map of the plane into space.
+type Embedding = Box<dyn Fn(&Point<2>) -> Point<3>>;
+
 const PROFILES: [Thickness; 2] = [Thickness::Constant, Thickness::Varying { ratio: 3.0 }];
 
 fn run_2d(n: usize) {
@@ -60,7 +63,7 @@ fn run_2d(n: usize) {
     for shape in Shape2::ALL {
         for t in PROFILES {
             let syn = curve2(shape, &params(n, t)).unwrap();
-            if let Err(e) = check(&syn, |s, c| self_intersections_2d(s, c)) {
+            if let Err(e) = check(&syn, self_intersections_2d) {
                 failures.push(format!("{e} ({t:?})"));
             }
         }
@@ -109,7 +112,7 @@ fn a_2d_cloud_embedded_in_a_plane_of_space_gives_the_2d_curve() {
         let r = syn.mean_half_thickness;
         // z = 0, and a plane tilted about two axes and lifted.
         let (a, b) = (0.6f64, 0.35f64);
-        let embeddings: [Box<dyn Fn(&Point<2>) -> Point<3>>; 2] = [
+        let embeddings: [Embedding; 2] = [
             Box::new(|p| [p[0], p[1], 0.0]),
             Box::new(move |p| {
                 let (x, y) = (p[0], p[1] * a.cos());

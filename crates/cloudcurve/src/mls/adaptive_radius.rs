@@ -104,22 +104,22 @@ pub fn collect_adaptive<const D: usize>(
     collector: &mut Collector,
     points: &[Point<D>],
     connectivity: &Connectivity<'_, D>,
-    centre: usize,
+    seed: usize,
+    star: &Point<D>,
     search: &RadiusSearch,
     h_start: Real,
 ) -> RadiusOutcome {
-    collector.start(centre);
-    let star = points[centre];
+    collector.start(seed, star, points);
     let mut moments = Moments::<D> {
-        n: 1,
+        n: 0,
         sum: [0.0; D],
         sq: [[0.0; D]; D],
     };
     let mut h = h_start.clamp(search.h0, search.h_max);
     loop {
         let first_new = collector.grow(points, connectivity, h);
-        for &(j, _) in &collector.members[first_new.max(1)..] {
-            moments.add(&sub(&points[j as usize], &star));
+        for &(j, _) in &collector.members[first_new..] {
+            moments.add(&sub(&points[j as usize], star));
         }
         let rho = if moments.n >= 2 {
             moments.correlation()
@@ -220,7 +220,15 @@ mod tests {
                 adaptive: true,
             };
             let centre = (0..pts.len()).find(|&i| pts[i][0].abs() < 1.0).unwrap();
-            let out = collect_adaptive(&mut c, &pts, &conn, centre, &search, search.h0);
+            let out = collect_adaptive(
+                &mut c,
+                &pts,
+                &conn,
+                centre,
+                &pts[centre],
+                &search,
+                search.h0,
+            );
             assert!(!out.capped && out.rho >= 0.7);
             assert!(
                 out.h > want_min && out.h < 4.0 * want_min,
@@ -232,6 +240,7 @@ mod tests {
                 &pts,
                 &conn,
                 centre,
+                &pts[centre],
                 &RadiusSearch {
                     h_max: 0.1,
                     ..search

@@ -58,11 +58,11 @@ pub enum Connectivity<'a, const D: usize> {
 pub struct Collector {
     mark: Vec<u32>,
     stamp: u32,
-    /// The collected neighbourhood: `(point index, distance to P*)`, `P*` first.
+    /// The collected neighbourhood: `(point index, distance to P*)`.
     pub members: Vec<(u32, Real)>,
     pending: Vec<(u32, Real)>,
     head: usize,
-    centre: usize,
+    centre: Vec<Real>,
 }
 
 impl Collector {
@@ -74,8 +74,10 @@ impl Collector {
         }
     }
 
-    /// Starts a new neighbourhood around point `centre` (which is always a member).
-    pub fn start(&mut self, centre: usize) {
+    /// Starts a new neighbourhood around the position `centre`, walking from vertex `seed`
+    /// (the point itself, or its nearest vertex when the structure holds only a working
+    /// subset of the cloud). The seed becomes a member as soon as `H` exceeds its distance.
+    pub fn start<const D: usize>(&mut self, seed: usize, centre: &Point<D>, points: &[Point<D>]) {
         self.stamp = self.stamp.wrapping_add(1);
         if self.stamp == 0 {
             self.mark.iter_mut().for_each(|m| *m = 0);
@@ -84,9 +86,11 @@ impl Collector {
         self.members.clear();
         self.pending.clear();
         self.head = 0;
-        self.centre = centre;
-        self.mark[centre] = self.stamp;
-        self.members.push((centre as u32, 0.0));
+        self.centre.clear();
+        self.centre.extend_from_slice(centre);
+        self.mark[seed] = self.stamp;
+        self.pending
+            .push((seed as u32, dist(centre, &points[seed])));
     }
 
     /// Grows the neighbourhood to radius `h` (which must not shrink between calls).
@@ -99,7 +103,20 @@ impl Collector {
         h: Real,
     ) -> usize {
         let first_new = self.members.len();
-        let centre = points[self.centre];
+        let centre: Point<D> = std::array::from_fn(|k| self.centre[k]);
+        // Points reached earlier but not yet closer than H (and the seed) join once H passes
+        // their distance.
+        let mut w = 0;
+        for k in 0..self.pending.len() {
+            let (j, d) = self.pending[k];
+            if d < h {
+                self.members.push((j, d));
+            } else {
+                self.pending[w] = (j, d);
+                w += 1;
+            }
+        }
+        self.pending.truncate(w);
         match connectivity {
             Connectivity::Ball(index) => {
                 let stamp = self.stamp;
@@ -114,17 +131,6 @@ impl Collector {
                 });
             }
             Connectivity::Emst(emst) => {
-                let mut w = 0;
-                for k in 0..self.pending.len() {
-                    let (j, d) = self.pending[k];
-                    if d < h {
-                        self.members.push((j, d));
-                    } else {
-                        self.pending[w] = (j, d);
-                        w += 1;
-                    }
-                }
-                self.pending.truncate(w);
                 while self.head < self.members.len() {
                     let k = self.members[self.head].0 as usize;
                     self.head += 1;
@@ -198,7 +204,7 @@ mod tests {
         let conn = Connectivity::Emst(&emst);
         let mut c = Collector::new(pts.len());
         for star in [0usize, 5, 19, 30] {
-            c.start(star);
+            c.start(star, &pts[star], &pts);
             for &h in &[0.1, 0.3, 0.6, 1.2, 1.5, 3.0] {
                 c.grow(&pts, &conn, h);
                 let mut got: Vec<usize> = c.members.iter().map(|m| m.0 as usize).collect();
@@ -222,11 +228,11 @@ mod tests {
         }
         let emst = path_tree(&pts);
         let mut c = Collector::new(pts.len());
-        c.start(5);
+        c.start(5, &pts[5], &pts);
         c.grow(&pts, &Connectivity::Emst(&emst), 1.2);
         assert!(c.members.iter().all(|m| pts[m.0 as usize][1] == 0.0));
         let index = NeighbourIndex::new(&pts).unwrap();
-        c.start(5);
+        c.start(5, &pts[5], &pts);
         c.grow(&pts, &Connectivity::Ball(&index), 1.2);
         assert!(c.members.iter().any(|m| pts[m.0 as usize][1] == 1.0));
         assert!(c.members.iter().all(|m| m.1 < 1.2));

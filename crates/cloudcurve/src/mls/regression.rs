@@ -13,9 +13,44 @@ pub struct Step<const D: usize> {
     pub tangent: Point<D>,
     /// The average approximation error `ε*` of eq. 8.
     pub error: Real,
+    /// The local model the point was moved onto, for moving nearby points onto it too.
+    pub model: LocalModel<D>,
 }
 
-/// Moves `P* = points[members[0]]` onto the weighted local quadratic of its neighbourhood.
+/// The local regression curve of one MLS step: in the frame with origin `origin` and axes
+/// `axes` (`axes[0]` along `L*`, `axes[1]` across it in the regression plane, the rest
+/// normal to the plane), the curve `ŷ = a x̂² + b x̂ + c` lying in the plane at the offsets
+/// `offsets[k]` along `axes[k]` for `k ≥ 2`.
+#[derive(Debug, Clone, Copy)]
+pub struct LocalModel<const D: usize> {
+    /// Frame origin (`P*`).
+    pub origin: Point<D>,
+    /// Orthonormal frame axes.
+    pub axes: [Point<D>; D],
+    /// `[a, b, c]` of the quadratic.
+    pub quadratic: [Real; 3],
+    /// Position of the regression plane along the normal axes (0 for axes 0 and 1).
+    pub offsets: [Real; D],
+}
+
+impl<const D: usize> LocalModel<D> {
+    /// Moves `p` across the local line onto the local quadratic, keeping its abscissa `x̂`.
+    /// For `p = origin` this is the MLS step itself.
+    pub fn project(&self, p: &Point<D>) -> Point<D> {
+        let v = sub(p, &self.origin);
+        let x = dot(&v, &self.axes[0]);
+        let [a, b, c] = self.quadratic;
+        let mut out = add_scaled(&self.origin, &self.axes[0], x);
+        out = add_scaled(&out, &self.axes[1], (a * x + b) * x + c);
+        for k in 2..D {
+            out = add_scaled(&out, &self.axes[k], self.offsets[k]);
+        }
+        out
+    }
+}
+
+/// Moves `star` (`P*`) onto the weighted local quadratic of its neighbourhood `members`
+/// (indices into `points` with their distances to `P*`).
 ///
 /// # Algorithm
 /// 1. Weights `w_j = weight(‖P_j − P*‖, H)` (eqs. 2/5, `r` read as a distance).
@@ -32,24 +67,35 @@ pub struct Step<const D: usize> {
 ///    quadratic, to first order `|q(x̂) − ŷ| / √(1 + q′(x̂)²)`, combined with the distance
 ///    off the plane for `D ≥ 3`.
 ///
-/// Returns `None` when all weights vanish (cannot happen for a neighbourhood that contains
-/// `P*` itself, whose weight is 1).
+/// Returns `None` when the neighbourhood is empty or all its weights vanish.
 pub fn mls_step<const D: usize>(
     points: &[Point<D>],
+    star: &Point<D>,
     members: &[(u32, Real)],
     h: Real,
     weight: Weight,
 ) -> Option<Step<D>> {
-    let star = points[members.first()?.0 as usize];
-    // Weighted mean and covariance, relative to P* for precision.
+    if members.is_empty() {
+        return None;
+    }
+    let star = *star;
+    // Weighted mean and covariance in one pass, from raw moments relative to P* (the
+    // neighbourhood is local, so the moments stay well scaled).
     let mut wsum = 0.0;
     let mut mean = [0.0; D];
+    let mut cov = [[0.0; D]; D];
     for &(j, d) in members {
         let w = weight.at(d, h);
+        if w <= 0.0 {
+            continue;
+        }
         let v = sub(&points[j as usize], &star);
         wsum += w;
-        for k in 0..D {
-            mean[k] += w * v[k];
+        for a in 0..D {
+            mean[a] += w * v[a];
+            for b in a..D {
+                cov[a][b] += w * v[a] * v[b];
+            }
         }
     }
     if wsum <= 0.0 {
@@ -58,14 +104,10 @@ pub fn mls_step<const D: usize>(
     for m in mean.iter_mut() {
         *m /= wsum;
     }
-    let mut cov = [[0.0; D]; D];
-    for &(j, d) in members {
-        let w = weight.at(d, h);
-        let v = sub(&sub(&points[j as usize], &star), &mean);
-        for a in 0..D {
-            for b in a..D {
-                cov[a][b] += w * v[a] * v[b];
-            }
+    for a in 0..D {
+        for b in a..D {
+            cov[a][b] = cov[a][b] / wsum - mean[a] * mean[b];
+            cov[b][a] = cov[a][b];
         }
     }
     let eig = symmetric_eigen(&cov);
@@ -137,10 +179,20 @@ pub fn mls_step<const D: usize>(
         }
         err_sum += r2.sqrt();
     }
+    let mut offsets = [0.0; D];
+    for k in 2..D {
+        offsets[k] = dot(&mean, &eig.vectors[k]);
+    }
     Some(Step {
         moved,
         tangent: ex,
         error: err_sum / members.len() as Real,
+        model: LocalModel {
+            origin: star,
+            axes: eig.vectors,
+            quadratic: [qa, qb, qc],
+            offsets,
+        },
     })
 }
 
@@ -170,7 +222,7 @@ mod tests {
             pts.push([x, 0.1 * x * x]);
         }
         let m = members_of(&pts, 0, 3.0);
-        let s = mls_step(&pts, &m, 3.0, Weight::Gaussian).unwrap();
+        let s = mls_step(&pts, &pts[0], &m, 3.0, Weight::Gaussian).unwrap();
         assert!(
             s.moved[0].abs() < 0.02 && s.moved[1].abs() < 0.02,
             "{:?}",
@@ -192,7 +244,7 @@ mod tests {
                     .map(|p| [c * p[0] - s * p[1], s * p[0] + c * p[1]]),
             );
             let m = members_of(&pts, 0, 1.5);
-            let st = mls_step(&pts, &m, 1.5, Weight::Cubic).unwrap();
+            let st = mls_step(&pts, &pts[0], &m, 1.5, Weight::Cubic).unwrap();
             let across = -s * st.moved[0] + c * st.moved[1];
             assert!(across.abs() < 0.06, "angle {angle}: {across}");
             assert!(
@@ -219,15 +271,31 @@ mod tests {
             pts.push(on(k as Real * 0.02));
         }
         let m = members_of(&pts, 0, 2.0);
-        let st = mls_step(&pts, &m, 2.0, Weight::Gaussian).unwrap();
+        let st = mls_step(&pts, &pts[0], &m, 2.0, Weight::Gaussian).unwrap();
         // P* itself is in its neighbourhood (weight 1), so a little of its offset remains.
         assert!(dist(&st.moved, &on(0.0)) < 0.02, "{:?}", st.moved);
     }
 
     #[test]
+    fn local_model_reproduces_the_step_and_projects_neighbours() {
+        let mut pts = vec![[0.0, 0.3]];
+        for k in -20..=20 {
+            let x = k as Real * 0.1;
+            pts.push([x, 0.1 * x * x]);
+        }
+        let m = members_of(&pts, 0, 3.0);
+        let s = mls_step(&pts, &pts[0], &m, 3.0, Weight::Gaussian).unwrap();
+        let again = s.model.project(&pts[0]);
+        assert!(dist(&again, &s.moved) < 1e-12);
+        // A point near P*, off the parabola, lands near the parabola.
+        let q = s.model.project(&[0.2, 0.35]);
+        assert!((q[1] - 0.1 * q[0] * q[0]).abs() < 0.03, "{q:?}");
+    }
+
+    #[test]
     fn lone_point_stays_put() {
         let pts = [[1.0, 2.0]];
-        let st = mls_step(&pts, &[(0, 0.0)], 1.0, Weight::Cubic).unwrap();
+        let st = mls_step(&pts, &pts[0], &[(0, 0.0)], 1.0, Weight::Cubic).unwrap();
         assert_eq!(st.moved, [1.0, 2.0]);
         assert_eq!(st.error, 0.0);
     }

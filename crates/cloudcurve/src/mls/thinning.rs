@@ -42,6 +42,15 @@ pub struct ThinParams {
     pub min_neighbours: usize,
     /// A neighbourhood stops growing at this size. Default 3000.
     pub max_neighbours: usize,
+    /// Size of the working subset (default 10,000). A larger cloud is thinned through an
+    /// order-independent subsample of about this many points (chosen by a hash of the
+    /// coordinates): the EMST, the neighbourhoods and the MLS steps are those of the subsample,
+    /// and every other point is moved onto the local quadratic of its nearest subsample point
+    /// (its own neighbourhood would differ from that point's by less than the subsample
+    /// spacing). The radius `H` follows the thickness, not the point spacing, so without this a
+    /// neighbourhood would hold a number of points proportional to the density and the
+    /// thinning would cost O(N²); with it the cost is O(N log N).
+    pub work_points: usize,
 }
 
 impl Default for ThinParams {
@@ -58,6 +67,7 @@ impl Default for ThinParams {
             max_passes: 2,
             min_neighbours: 12,
             max_neighbours: 3000,
+            work_points: 10_000,
         }
     }
 }
@@ -87,6 +97,8 @@ pub struct ResolvedThinParams {
     pub min_neighbours: usize,
     /// Neighbourhood size cap.
     pub max_neighbours: usize,
+    /// Number of points in the working subset (all of them for a small cloud).
+    pub work_points: usize,
 }
 
 /// What one pass did.
@@ -202,7 +214,7 @@ fn pilot_h0<const D: usize>(
     let pool = ScratchPool::new(n);
     let radii: Vec<Real> = chosen
         .par_iter()
-        .map(|&i| pool.with(|c| collect_adaptive(c, points, &conn, i, &search, d10).h))
+        .map(|&i| pool.with(|c| collect_adaptive(c, points, &conn, i, &points[i], &search, d10).h))
         .collect();
     (PILOT_SHARE * median(radii)).max(d10)
 }
@@ -217,6 +229,25 @@ fn coordinate_hash<const D: usize>(p: &Point<D>) -> u64 {
         h = z ^ (z >> 31);
     }
     h
+}
+
+/// Indices (ascending) of an order-independent subsample of about `target` points: those
+/// whose coordinate hash falls below `target / n` of the hash range. All points when
+/// `n ≤ target`.
+fn working_subset<const D: usize>(points: &[Point<D>], target: usize) -> Vec<usize> {
+    let n = points.len();
+    if n <= target {
+        return (0..n).collect();
+    }
+    let threshold = (u64::MAX / n as u64) * target as u64;
+    let chosen: Vec<usize> = (0..n)
+        .filter(|&i| coordinate_hash(&points[i]) <= threshold)
+        .collect();
+    if chosen.len() < 3 {
+        (0..n).collect()
+    } else {
+        chosen
+    }
 }
 
 fn median(mut v: Vec<Real>) -> Real {
@@ -283,6 +314,13 @@ impl ThinParams {
                 "must not be smaller than min-neighbours",
             ));
         }
+        if self.work_points < 100 {
+            return Err(invalid(
+                "work-points",
+                self.work_points as Real,
+                "the working subset needs at least 100 points",
+            ));
+        }
         if let (Some(h0), Some(hm)) = (self.h0, self.h_max) {
             if hm < h0 {
                 return Err(invalid("h-max", hm, "must not be smaller than h0"));
@@ -326,10 +364,28 @@ pub fn thin<const D: usize>(points: &[Point<D>], params: &ThinParams) -> Result<
     let diagonal = bbox.diagonal();
     let index = NeighbourIndex::new(points)?;
     let spacing = median_kth_neighbour_distance(&index, points, 1, 20_000);
+    drop(index);
+    // The working subset: every point when the cloud is small, else an order-independent
+    // subsample of about `work_points` that carries the EMST and the neighbourhoods.
+    let work = working_subset(points, params.work_points);
+    let full = work.len() == n;
+    let work_of: Vec<u32> = if full {
+        Vec::new()
+    } else {
+        let mut w = vec![u32::MAX; n];
+        for (k, &i) in work.iter().enumerate() {
+            w[i] = k as u32;
+        }
+        w
+    };
     let h_max = params.h_max.unwrap_or(0.2 * diagonal);
     let h0 = match params.h0 {
         Some(h) => h,
-        None => pilot_h0(points, &index, params, h_max, diagonal),
+        None => {
+            let wpts: Vec<Point<D>> = work.iter().map(|&i| points[i]).collect();
+            let windex = NeighbourIndex::new(&wpts)?;
+            pilot_h0(&wpts, &windex, params, h_max, diagonal)
+        }
     };
     let h_max = h_max.max(2.0 * h0);
     let eps_h = params.eps_h.unwrap_or(0.25 * h0);
@@ -345,6 +401,7 @@ pub fn thin<const D: usize>(points: &[Point<D>], params: &ThinParams) -> Result<
         max_passes: params.max_passes,
         min_neighbours: params.min_neighbours,
         max_neighbours: params.max_neighbours,
+        work_points: work.len(),
     };
     let search = RadiusSearch {
         h0,
@@ -355,39 +412,75 @@ pub fn thin<const D: usize>(points: &[Point<D>], params: &ThinParams) -> Result<
         max_neighbours: params.max_neighbours,
         adaptive: params.adaptive,
     };
-    drop(index);
 
     let mut current = points.to_vec();
     let mut passes = Vec::new();
     let mut tangents = vec![[0.0; D]; n];
     let mut radii = vec![h0; n];
     let mut half_thickness = 0.0;
-    let pool = ScratchPool::new(n);
+    let pool = ScratchPool::new(work.len());
     for pass in 1..=params.max_passes {
+        // One EMST (or kd-tree) of the working points per pass; every point of the cloud is
+        // then moved against it, all from the positions of the previous pass.
+        let wpos: Vec<Point<D>> = if full {
+            current.clone()
+        } else {
+            work.iter().map(|&i| current[i]).collect()
+        };
+        let seeds = if full {
+            None
+        } else {
+            Some(NeighbourIndex::new(&wpos)?)
+        };
         let emst;
         let kd;
         let connectivity = match params.neighbourhood {
             Neighbourhood::Emst => {
-                emst = Emst::new(&current);
+                emst = Emst::new(&wpos);
                 Connectivity::Emst(&emst)
             }
             Neighbourhood::Ball => {
-                kd = NeighbourIndex::new(&current)?;
+                kd = NeighbourIndex::new(&wpos)?;
                 Connectivity::Ball(&kd)
             }
         };
         let cur = &current;
+        let wp = &wpos;
         let start_radii = &radii;
-        let steps: Vec<_> = (0..n)
+        let work = &work;
+        // Full MLS for the working points (all points of a small cloud).
+        let work_steps: Vec<_> = (0..wp.len())
             .into_par_iter()
-            .map(|i| {
+            .map(|k| {
+                let i = if full { k } else { work[k] };
                 pool.with(|c| {
-                    let out = collect_adaptive(c, cur, &connectivity, i, &search, start_radii[i]);
-                    let step = mls_step(cur, &c.members, out.h, params.weight);
+                    let out =
+                        collect_adaptive(c, wp, &connectivity, k, &wp[k], &search, start_radii[i]);
+                    let step = mls_step(wp, &wp[k], &c.members, out.h, params.weight);
                     (step, out, c.members.len())
                 })
             })
             .collect();
+        // Every other point moves onto the local curve of its nearest working point: its
+        // neighbourhood would be that point's, shifted by less than the working spacing.
+        let steps: Vec<_> = match &seeds {
+            None => work_steps,
+            Some(index) => (0..n)
+                .into_par_iter()
+                .map(|i| {
+                    let k = match work_of[i] {
+                        u32::MAX => index.nearest(&cur[i], 1)[0].0,
+                        k => k as usize,
+                    };
+                    let (step, out, count) = work_steps[k];
+                    let step = step.map(|mut st| {
+                        st.moved = st.model.project(&cur[i]);
+                        st
+                    });
+                    (step, out, count)
+                })
+                .collect(),
+        };
         let errors: Vec<Real> = steps
             .iter()
             .map(|s| s.0.map(|st| st.error).unwrap_or(0.0))
