@@ -50,6 +50,21 @@ pub enum Error {
         /// Why the diagnostic decided so.
         reason: String,
     },
+    /// The surface points do not describe a pipe surface (paper §6): a measured criterion
+    /// failed, so no spine is fabricated.
+    #[error("not a pipe surface: {criterion} = {value:.4} {comparison} {threshold}: {reason}")]
+    NotAPipe {
+        /// Name of the failed criterion (as reported in the diagnostics).
+        criterion: &'static str,
+        /// Its measured value.
+        value: Real,
+        /// `"<"` or `">"`: how the value compares with the threshold (the failing side).
+        comparison: &'static str,
+        /// The threshold it had to meet.
+        threshold: Real,
+        /// What the failure means for the input.
+        reason: String,
+    },
     /// The B-spline fit failed.
     #[error("curve fit failed: {0}")]
     Fit(String),

@@ -20,6 +20,7 @@ pub mod linalg;
 pub mod metrics;
 pub mod mls;
 pub mod neighbours;
+pub mod pipe;
 pub mod ordering;
 #[cfg(feature = "plot")]
 pub mod plot;
