@@ -20,8 +20,8 @@ pub mod linalg;
 pub mod metrics;
 pub mod mls;
 pub mod neighbours;
-pub mod pipe;
 pub mod ordering;
+pub mod pipe;
 #[cfg(feature = "plot")]
 pub mod plot;
 pub mod point;

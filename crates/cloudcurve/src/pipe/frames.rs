@@ -97,9 +97,14 @@ pub fn rotation_minimising_frames(
         };
         let v2 = sub(t1, &tl);
         let c2 = dot(&v2, &v2);
-        let r = if c2 > 1e-300 { reflect(&rl, &v2, c2) } else { rl };
+        let r = if c2 > 1e-300 {
+            reflect(&rl, &v2, c2)
+        } else {
+            rl
+        };
         // Re-orthonormalise against rounding drift over long spines.
-        let r = normalize(&add_scaled(&r, t1, -dot(&r, t1))).unwrap_or_else(|| any_perpendicular(t1));
+        let r =
+            normalize(&add_scaled(&r, t1, -dot(&r, t1))).unwrap_or_else(|| any_perpendicular(t1));
         Frame {
             t: *t1,
             r,

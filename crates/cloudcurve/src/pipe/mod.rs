@@ -41,6 +41,7 @@
 pub mod frames;
 pub mod normals;
 pub mod radius;
+pub mod refine;
 pub mod spine;
 pub mod tube_mesh;
 
@@ -152,8 +153,15 @@ pub struct Criterion {
 pub struct Pipe {
     /// The radius with its uncertainty.
     pub radius: RadiusEstimate,
-    /// The spine: the curve pipeline's result on the translated cloud of the last round.
+    /// The spine: the curve pipeline's result on the translated cloud of the last round,
+    /// with its fit, samples, `closed` flag and `fit_points` replaced by the refit of
+    /// [`refine::refit_spine`] (`fit_points` are then the bin centroids, and
+    /// `params.control_points`/`params.fit_tolerance` those of the refit).
     pub spine: Reconstruction<3>,
+    /// What the spine refit did.
+    pub refinement: refine::Refinement,
+    /// Control points of the pipeline's own fit, before the refit.
+    pub pipeline_control_points: usize,
     /// The translated cloud of the last round (Fig. 17(c)), in input order.
     pub translated: Vec<Point<3>>,
     /// The unit normals used, oriented towards the spine, in input order.
@@ -173,7 +181,11 @@ pub struct Pipe {
     pub rounds: usize,
 }
 
-fn check(criteria: &mut Vec<Criterion>, c: Criterion, reason: impl FnOnce() -> String) -> Result<()> {
+fn check(
+    criteria: &mut Vec<Criterion>,
+    c: Criterion,
+    reason: impl FnOnce() -> String,
+) -> Result<()> {
     criteria.push(c);
     if c.passed {
         return Ok(());
@@ -343,7 +355,11 @@ pub fn reconstruct_pipe(
     let mut r = params.radius.unwrap_or(local.median);
     check(
         &mut criteria,
-        max_criterion("radius_vs_extent", r / bbox.diagonal(), MAX_RADIUS_VS_EXTENT),
+        max_criterion(
+            "radius_vs_extent",
+            r / bbox.diagonal(),
+            MAX_RADIUS_VS_EXTENT,
+        ),
         || "the radius is comparable to the whole cloud: the surface is nearly flat".into(),
     )?;
 
@@ -372,6 +388,21 @@ pub fn reconstruct_pipe(
             },
             e => e,
         })?;
+        let mut rec = rec;
+        let (refit, centroids, refinement) = refine::refit_spine(
+            rec.curve(),
+            &rec.ordering.fit_points,
+            &translated,
+            r,
+            params.spine.degree,
+        )?;
+        rec.samples = refit.curve.sample(params.spine.samples);
+        rec.closed = refinement.closed;
+        rec.params.control_points = refit.control_points;
+        rec.params.fit_tolerance = refinement.tolerance;
+        rec.ordering.fit_points = centroids;
+        let pipeline_control_points = rec.fit.control_points;
+        rec.fit = refit;
         let feet = radius::spine_feet(points, rec.curve());
         let foot_points: Vec<Point<3>> = feet.iter().map(|f| f.point).collect();
         spine::orient_towards(points, &mut inward, &foot_points);
@@ -381,9 +412,18 @@ pub fn reconstruct_pipe(
             // is the one about that spine, which the surface error below uses too.
             r = r_spine;
         }
-        last = Some((rec, translated, feet, se, used));
+        last = Some((
+            rec,
+            translated,
+            feet,
+            se,
+            used,
+            refinement,
+            pipeline_control_points,
+        ));
     }
-    let (rec, translated, feet, se, used) = last.expect("rounds ≥ 1");
+    let (rec, translated, feet, se, used, refinement, pipeline_control_points) =
+        last.expect("rounds ≥ 1");
     let normals_flipped = flip_count(&given, &inward);
     let surface_distances: Vec<Real> = feet.iter().map(|f| (f.distance - r).abs()).collect();
     let surface_error = distance_summary(&surface_distances);
@@ -423,6 +463,8 @@ pub fn reconstruct_pipe(
         surface_error,
         criteria,
         rounds: params.rounds,
+        refinement,
+        pipeline_control_points,
     })
 }
 
@@ -566,6 +608,8 @@ impl Pipe {
                     "normals_estimated": self.normals_estimated,
                     "normals_flipped": self.normals_flipped,
                     "criteria": self.criteria,
+                    "refinement": self.refinement,
+                    "pipeline_control_points": self.pipeline_control_points,
                 }),
             );
         }

@@ -103,7 +103,11 @@ pub fn orient_inward(
                 .iter()
                 .map(|&(j, _)| {
                     let nj = normals[j];
-                    let nj = if dot(&nj, n) < 0.0 { scale(&nj, -1.0) } else { nj };
+                    let nj = if dot(&nj, n) < 0.0 {
+                        scale(&nj, -1.0)
+                    } else {
+                        nj
+                    };
                     dot(&sub(&points[j], p), &sub(&nj, n))
                 })
                 .sum();

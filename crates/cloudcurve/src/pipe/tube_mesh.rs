@@ -222,8 +222,7 @@ impl TubeMesh {
         for (i, tri) in self.triangles.iter().enumerate() {
             let mut rec = Vec::with_capacity(50);
             let normal = self.triangle_normal(i);
-            for p in std::iter::once(normal).chain(tri.iter().map(|&k| self.vertices[k as usize]))
-            {
+            for p in std::iter::once(normal).chain(tri.iter().map(|&k| self.vertices[k as usize])) {
                 for c in p {
                     rec.extend_from_slice(&(c as f32).to_le_bytes());
                 }
@@ -248,9 +247,14 @@ mod tests {
                 [3.0 * a.cos(), 3.0 * a.sin(), 0.5 * (2.0 * a).sin()]
             })
             .collect();
-        fit(&pts, &FitParams::default().with_closed(true).with_control_points(Some(30)))
-            .unwrap()
-            .curve
+        fit(
+            &pts,
+            &FitParams::default()
+                .with_closed(true)
+                .with_control_points(Some(30)),
+        )
+        .unwrap()
+        .curve
     }
 
     #[test]
