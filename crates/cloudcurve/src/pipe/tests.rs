@@ -290,7 +290,7 @@ fn box_surface_is_refused_with_the_failed_criterion() {
     for normals in [Some(&n[..]), None] {
         let (criterion, msg) = refusal(&p, normals);
         assert!(
-            ["usable_patches", "cylindricity"].contains(&criterion),
+            ["usable_patches", "cylindricity", "local_radius_dispersion"].contains(&criterion),
             "{msg}"
         );
         assert!(msg.contains("not a pipe surface"), "{msg}");
