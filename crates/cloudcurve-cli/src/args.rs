@@ -26,9 +26,20 @@ pub enum Command {
     #[command(after_help = "EXAMPLES:\n  \
         cloudcurve generate spiral -n 1000 --seed 1 -o spiral.xyz --truth spiral-centre.xyz\n  \
         cloudcurve generate sine -n 10000 --thickness varying --ratio 3 -o sine.ply\n  \
-        cloudcurve generate helix -n 5000 -o helix.xyz\n\n\
-        SHAPES:\n  2D: sine, spiral, arc, ellipse\n  3D: helix, trefoil, spiral3")]
+        cloudcurve generate helix -n 5000 -o helix.xyz\n  \
+        cloudcurve generate pipe --spine trefoil -n 1000 --radius 0.3 --perturbation 0.02 --random-normal-signs -o pipe.xyz\n\n\
+        SHAPES:\n  2D: sine, spiral, arc, ellipse\n  3D: helix, trefoil, spiral3\n  \
+        pipe: points with normals on a pipe surface around --spine (x y z nx ny nz)")]
     Generate(GenerateArgs),
+    /// Reconstruct a pipe surface from points with normals: radius, spine and a rebuilt
+    /// pipe (paper §6, Fig. 17); refuses input that is not a pipe (exit status 2).
+    #[command(after_help = "EXAMPLES:\n  \
+        cloudcurve generate pipe --spine helix -n 1000 --radius 0.5 -o pipe.xyz\n  \
+        cloudcurve pipe pipe.xyz -o pipe.json --svg pipe.svg --mesh pipe.stl\n  \
+        cloudcurve pipe scan.ply -o scan.json --radius 2.5 --mesh scan.obj --segments 48\n\n\
+        INPUT: 6 columns x y z nx ny nz (or PLY with nx ny nz); normals may point in or out,\n  \
+        with any mix of signs. Without normals they are estimated by local PCA.")]
+    Pipe(PipeArgs),
 }
 
 /// Flags of `cloudcurve reconstruct`.
@@ -148,4 +159,47 @@ pub struct GenerateArgs {
     /// Also write the true centre curve (dense polyline) here.
     #[arg(long, value_name = "FILE")]
     pub truth: Option<PathBuf>,
+    /// `pipe` only: the spine (helix, trefoil, spiral3).
+    #[arg(long, default_value = "helix", help_heading = "Pipe surface")]
+    pub spine: String,
+    /// `pipe` only: the pipe radius [default: the spine's default tube radius].
+    #[arg(long, help_heading = "Pipe surface")]
+    pub radius: Option<f64>,
+    /// `pipe` only: perturbation of positions and normals, as a fraction of the radius.
+    #[arg(long, default_value_t = 0.02, help_heading = "Pipe surface")]
+    pub perturbation: f64,
+    /// `pipe` only: flip each normal with probability ½ (unoriented normals).
+    #[arg(long, help_heading = "Pipe surface")]
+    pub random_normal_signs: bool,
+}
+
+/// Flags of `cloudcurve pipe`.
+#[derive(Debug, Args)]
+pub struct PipeArgs {
+    /// Input: 6 columns x y z nx ny nz, 3 columns (normals estimated) or .ply; `-` = stdin.
+    pub input: PathBuf,
+    /// Output JSON (`cloudcurve-result` with `radius`, `spine`, `surface_error`), atomically.
+    #[arg(short, long)]
+    pub output: PathBuf,
+    /// Also write an SVG figure like Fig. 17(c)–(e): translated points, thin cloud, spine.
+    #[arg(long, value_name = "FIG.svg")]
+    pub svg: Option<PathBuf>,
+    /// Also write the rebuilt pipe as a mesh: .obj, .ply or .stl (binary).
+    #[arg(long, value_name = "PIPE.obj|ply|stl")]
+    pub mesh: Option<PathBuf>,
+    /// The pipe radius [default: estimated from the normals and the spine].
+    #[arg(long)]
+    pub radius: Option<f64>,
+    /// Seed of every random choice (the spine ordering's start point).
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Vertices per cross-section of the mesh.
+    #[arg(long, default_value_t = 32)]
+    pub segments: usize,
+    /// Add per-stage wall times to the JSON (makes the output differ between runs).
+    #[arg(long)]
+    pub timings: bool,
+    /// Print nothing on success.
+    #[arg(short, long)]
+    pub quiet: bool,
 }

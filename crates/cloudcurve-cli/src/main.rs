@@ -29,6 +29,7 @@ fn run(cli: args::Cli) -> anyhow::Result<ExitCode> {
     match cli.command {
         args::Command::Reconstruct(a) => commands::reconstruct::run(&a),
         args::Command::Generate(a) => commands::generate::run(&a),
+        args::Command::Pipe(a) => commands::pipe::run(&a),
     }?;
     Ok(ExitCode::SUCCESS)
 }

@@ -48,7 +48,7 @@ fn sample_cloud() -> PathBuf {
 #[test]
 fn help_of_every_command_has_an_example() {
     let d = Dir::new("help");
-    for cmd in ["reconstruct", "generate"] {
+    for cmd in ["reconstruct", "generate", "pipe"] {
         let o = cloudcurve(&[cmd, "--help"], &d.0);
         assert!(o.status.success());
         let text = String::from_utf8_lossy(&o.stdout);
@@ -183,4 +183,167 @@ fn generate_then_reconstruct_round_trip() {
     let o = cloudcurve(&["generate", "blob", "-o", "x.xyz"], &d.0);
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("blob"));
+}
+
+#[test]
+fn generate_pipe_then_pipe_writes_radius_spine_and_meshes() {
+    let d = Dir::new("pipe");
+    let o = cloudcurve(
+        &[
+            "generate",
+            "pipe",
+            "--spine",
+            "trefoil",
+            "-n",
+            "1500",
+            "--radius",
+            "0.3",
+            "--random-normal-signs",
+            "-o",
+            "pipe.xyz",
+        ],
+        &d.0,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let first = std::fs::read_to_string(d.path("pipe.xyz")).unwrap();
+    assert_eq!(first.lines().next().unwrap().split(' ').count(), 6);
+    for mesh in ["pipe.obj", "pipe.ply", "pipe.stl"] {
+        let o = cloudcurve(
+            &[
+                "pipe",
+                "pipe.xyz",
+                "-o",
+                "pipe.json",
+                "--svg",
+                "pipe.svg",
+                "--mesh",
+                mesh,
+            ],
+            &d.0,
+        );
+        assert!(o.status.success(), "{}", stderr(&o));
+    }
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.path("pipe.json")).unwrap()).unwrap();
+    assert_eq!(v["format"], "cloudcurve-result");
+    assert_eq!(v["kind"], "pipe");
+    assert_eq!(v["closed"], true);
+    let r = v["radius"]["value"].as_f64().unwrap();
+    assert!((r - 0.3).abs() < 0.003, "{r}");
+    assert!(v["radius"]["uncertainty"].as_f64().unwrap() > 0.0);
+    assert!(
+        v["spine"]["curve"]["control_points"]
+            .as_array()
+            .unwrap()
+            .len()
+            > 3
+    );
+    assert!(v["spine"]["samples"].as_array().unwrap().len() >= 1000);
+    assert!(v["surface_error"]["mean"].as_f64().unwrap() < 0.02 * 0.3);
+    assert_eq!(
+        v["surface_error"]["percentiles"].as_array().unwrap().len(),
+        4
+    );
+    assert!(std::fs::read_to_string(d.path("pipe.svg"))
+        .unwrap()
+        .starts_with("<svg"));
+
+    let obj = std::fs::read_to_string(d.path("pipe.obj")).unwrap();
+    let vertices = obj.lines().filter(|l| l.starts_with("v ")).count();
+    let faces: Vec<&str> = obj.lines().filter(|l| l.starts_with("f ")).collect();
+    assert!(vertices > 100 && !faces.is_empty());
+    for f in &faces {
+        for k in f.split(' ').skip(1) {
+            let k: usize = k.parse().unwrap();
+            assert!(k >= 1 && k <= vertices);
+        }
+    }
+    let ply = std::fs::read_to_string(d.path("pipe.ply")).unwrap();
+    assert!(ply.contains(&format!("element vertex {vertices}")));
+    assert!(ply.contains(&format!("element face {}", faces.len())));
+    let stl = std::fs::read(d.path("pipe.stl")).unwrap();
+    let count = u32::from_le_bytes(stl[80..84].try_into().unwrap()) as usize;
+    assert_eq!(count, faces.len());
+    assert_eq!(stl.len(), 84 + 50 * count);
+}
+
+#[test]
+fn pipe_output_is_byte_identical_for_the_same_input_and_seed() {
+    let d = Dir::new("pipe-determinism");
+    let o = cloudcurve(
+        &[
+            "generate", "pipe", "--spine", "helix", "-n", "800", "-o", "p.ply",
+        ],
+        &d.0,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    for out in ["a.json", "b.json"] {
+        let o = cloudcurve(&["pipe", "p.ply", "-o", out, "--seed", "3", "-q"], &d.0);
+        assert!(o.status.success(), "{}", stderr(&o));
+    }
+    assert_eq!(
+        std::fs::read(d.path("a.json")).unwrap(),
+        std::fs::read(d.path("b.json")).unwrap()
+    );
+}
+
+#[test]
+fn sphere_is_refused_by_pipe_with_exit_2_and_no_output() {
+    let d = Dir::new("pipe-sphere");
+    let mut text = String::new();
+    // A Fibonacci sphere of radius 2 with outward normals.
+    let n = 2000;
+    for i in 0..n {
+        let z = 1.0 - 2.0 * (i as f64 + 0.5) / n as f64;
+        let rho = (1.0 - z * z).sqrt();
+        let a = i as f64 * std::f64::consts::PI * (3.0 - 5f64.sqrt());
+        let u = [rho * a.cos(), rho * a.sin(), z];
+        text.push_str(&format!(
+            "{} {} {} {} {} {}\n",
+            2.0 * u[0],
+            2.0 * u[1],
+            2.0 * u[2],
+            u[0],
+            u[1],
+            u[2]
+        ));
+    }
+    d.write("sphere.xyz", &text);
+    let o = cloudcurve(
+        &[
+            "pipe",
+            "sphere.xyz",
+            "-o",
+            "out.json",
+            "--mesh",
+            "out.stl",
+            "--svg",
+            "out.svg",
+        ],
+        &d.0,
+    );
+    assert_eq!(o.status.code(), Some(2));
+    let err = stderr(&o);
+    assert!(
+        err.contains("not a pipe surface") && err.contains("cylindricity"),
+        "{err}"
+    );
+    assert!(!d.path("out.json").exists());
+    assert!(!d.path("out.stl").exists());
+    assert!(!d.path("out.svg").exists());
+}
+
+#[test]
+fn pipe_rejects_an_unknown_mesh_extension_and_2d_input() {
+    let d = Dir::new("pipe-bad");
+    d.write("flat.xyz", "0 0\n1 1\n2 0\n");
+    let o = cloudcurve(
+        &["pipe", "flat.xyz", "-o", "out.json", "--mesh", "m.off"],
+        &d.0,
+    );
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("mesh"), "{}", stderr(&o));
+    let o = cloudcurve(&["pipe", "flat.xyz", "-o", "out.json"], &d.0);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("3D"), "{}", stderr(&o));
 }

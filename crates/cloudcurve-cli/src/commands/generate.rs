@@ -20,13 +20,26 @@ pub fn run(a: &GenerateArgs) -> Result<()> {
         half_thickness: a.half_thickness,
         ..GenerateParams::default()
     };
+    if a.shape.eq_ignore_ascii_case("pipe") {
+        let spine: Shape3 = a.spine.parse()?;
+        let radius = a.radius.unwrap_or(spine.default_half_thickness());
+        let s = generate::pipe_surface(
+            spine,
+            a.points,
+            radius,
+            a.perturbation,
+            a.random_normal_signs,
+            a.seed,
+        )?;
+        return write_pipe(a, &s);
+    }
     if let Ok(shape) = a.shape.parse::<Shape2>() {
         write(a, &generate::curve2(shape, &params)?)
     } else if let Ok(shape) = a.shape.parse::<Shape3>() {
         write(a, &generate::tube3(shape, &params)?)
     } else {
         bail!(
-            "unknown shape {:?}: expected one of sine, spiral, arc, ellipse (2D) or helix, trefoil, spiral3 (3D)",
+            "unknown shape {:?}: expected one of sine, spiral, arc, ellipse (2D), helix, trefoil, spiral3 (3D) or pipe",
             a.shape
         )
     }
@@ -66,6 +79,70 @@ fn write<const D: usize>(a: &GenerateArgs, s: &Synthetic<D>) -> Result<()> {
     }
     eprintln!(
         "cloudcurve: wrote {} points of {} ({}, mean half-thickness {:.4}) to {}",
+        s.points.len(),
+        s.name,
+        if s.closed { "closed" } else { "open" },
+        s.mean_half_thickness,
+        a.output.display()
+    );
+    Ok(())
+}
+
+/// Points with normals: 6 text columns `x y z nx ny nz`, or ASCII PLY with `nx ny nz`.
+fn encode_oriented(path: &Path, s: &Synthetic<3>, comment: &str) -> Result<Vec<u8>> {
+    use std::io::Write;
+    let normals = s.normals.as_deref().unwrap_or_default();
+    let mut b = Vec::new();
+    if is_ply(path) {
+        writeln!(b, "ply\nformat ascii 1.0")?;
+        for line in comment.lines() {
+            writeln!(b, "comment {line}")?;
+        }
+        writeln!(b, "element vertex {}", s.points.len())?;
+        for c in ["x", "y", "z", "nx", "ny", "nz"] {
+            writeln!(b, "property double {c}")?;
+        }
+        writeln!(b, "end_header")?;
+    }
+    for (p, n) in s.points.iter().zip(normals) {
+        writeln!(
+            b,
+            "{:?} {:?} {:?} {:?} {:?} {:?}",
+            p[0], p[1], p[2], n[0], n[1], n[2]
+        )?;
+    }
+    Ok(b)
+}
+
+fn write_pipe(a: &GenerateArgs, s: &Synthetic<3>) -> Result<()> {
+    let comment = format!(
+        "cloudcurve generate pipe --spine {} n={} seed={} radius={} perturbation={} random-normal-signs={}",
+        a.spine,
+        s.points.len(),
+        a.seed,
+        s.mean_half_thickness,
+        a.perturbation,
+        a.random_normal_signs
+    );
+    let cloud = encode_oriented(&a.output, s, &comment)?;
+    let truth = match &a.truth {
+        Some(p) => {
+            let mut b = Vec::new();
+            if is_ply(p) {
+                io::write_points_ply(&mut b, &s.centre, &comment)?;
+            } else {
+                io::write_points_xyz(&mut b, &s.centre)?;
+            }
+            Some((p, b))
+        }
+        None => None,
+    };
+    write_file(&a.output, &cloud)?;
+    if let Some((p, b)) = truth {
+        write_file(p, &b)?;
+    }
+    eprintln!(
+        "cloudcurve: wrote {} points with normals of {} ({}, radius {:.4}) to {}",
         s.points.len(),
         s.name,
         if s.closed { "closed" } else { "open" },

@@ -1,6 +1,7 @@
 //! One module per subcommand.
 
 pub mod generate;
+pub mod pipe;
 pub mod reconstruct;
 
 use anyhow::{Context, Result};

@@ -1,0 +1,80 @@
+//! `cloudcurve pipe`: pipe-surface reconstruction (paper §6).
+
+use super::write_file;
+use crate::args::PipeArgs;
+use anyhow::{bail, Result};
+use cloudcurve::io;
+use cloudcurve::pipe::{reconstruct_pipe, MeshFormat, PipeParams};
+use std::path::PathBuf;
+
+/// Runs the command.
+pub fn run(a: &PipeArgs) -> Result<()> {
+    // Check the mesh extension before the (long) reconstruction.
+    let mesh_format = a.mesh.as_deref().map(MeshFormat::from_path).transpose()?;
+    let table = io::read_points(&a.input)?;
+    if table.dimension != 3 {
+        bail!(
+            "{}: a pipe surface needs 3D points (x y z, with nx ny nz normals), got {} columns of coordinates",
+            table.source_name,
+            table.dimension
+        );
+    }
+    let points = table.points::<3>();
+    let params = PipeParams::default()
+        .with_radius(a.radius)
+        .with_seed(a.seed);
+    let pipe = reconstruct_pipe(&points, table.normals.as_deref(), &params)?;
+
+    // Render every output in memory first, so that a failure leaves no output at all.
+    let mut outputs: Vec<(PathBuf, Vec<u8>)> = Vec::new();
+    let mut text = serde_json::to_string_pretty(&pipe.to_json(a.timings))?;
+    text.push('\n');
+    outputs.push((a.output.clone(), text.into_bytes()));
+    if let Some(path) = &a.svg {
+        let svg = pipe.figure_svg(&format!("pipe surface: {}", a.input.display()));
+        outputs.push((path.clone(), svg.into_bytes()));
+    }
+    let mut triangles = 0;
+    if let (Some(path), Some(format)) = (&a.mesh, mesh_format) {
+        let mesh = pipe.mesh(a.segments)?;
+        triangles = mesh.triangles.len();
+        let comment = format!(
+            "cloudcurve {} pipe r={}",
+            env!("CARGO_PKG_VERSION"),
+            pipe.radius.value
+        );
+        let mut b = Vec::new();
+        mesh.write(&mut b, format, &comment)?;
+        outputs.push((path.clone(), b));
+    }
+    for (path, bytes) in &outputs {
+        write_file(path, bytes)?;
+    }
+    if !a.quiet {
+        eprintln!(
+            "cloudcurve: {} surface points ({}) → radius {:.6} ± {:.6} ({}) → {} spine of length {:.4}, {} control points → surface error mean {:.5}, RMS {:.5}, max {:.5}{} → {}",
+            points.len(),
+            if pipe.normals_estimated {
+                "normals estimated by PCA".to_string()
+            } else {
+                format!("{} normals flipped", pipe.normals_flipped)
+            },
+            pipe.radius.value,
+            pipe.radius.uncertainty,
+            if a.radius.is_some() { "given" } else { "estimated" },
+            if pipe.spine.closed { "closed" } else { "open" },
+            pipe.spine_length(),
+            pipe.spine.params.control_points,
+            pipe.surface_error.mean,
+            pipe.surface_error.rms,
+            pipe.surface_error.max,
+            if triangles > 0 {
+                format!(" → mesh of {triangles} triangles")
+            } else {
+                String::new()
+            },
+            a.output.display()
+        );
+    }
+    Ok(())
+}
