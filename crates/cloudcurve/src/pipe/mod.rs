@@ -390,8 +390,8 @@ pub fn reconstruct_pipe(
         })?;
         let mut rec = rec;
         let (refit, centroids, refinement) = refine::refit_spine(
-            rec.curve(),
             &rec.ordering.fit_points,
+            rec.closed,
             &translated,
             r,
             params.spine.degree,

@@ -8,8 +8,9 @@
 //! averaged in short consecutive bins along it and the B-spline fitted again to the bin
 //! centroids, with a tolerance set by the centroids' own noise.
 
-use crate::bspline::{fit, BSpline, Fit, FitParams, Projector};
+use crate::bspline::{fit, Fit, FitParams};
 use crate::error::Result;
+use crate::metrics::PolylineIndex;
 use crate::point::{add_scaled, dist, dot, normalize, sub, Point, Real};
 use rayon::prelude::*;
 use serde::Serialize;
@@ -30,7 +31,7 @@ pub struct Refinement {
     pub bins: usize,
     /// Translated points per bin.
     pub bin_points: usize,
-    /// RMS distance of the translated points to the first spine.
+    /// RMS distance of the translated points to the pipeline's walk.
     pub translated_rms: Real,
     /// Tolerance of the refit.
     pub tolerance: Real,
@@ -41,30 +42,35 @@ pub struct Refinement {
     pub closed_by_gap: bool,
 }
 
-/// Sort key of each point along `curve`: the parameter of its foot, extended past the ends
-/// of an open curve to first order (`u + ⟨q − C(u), T⟩ / |C′(u)|`), and its distance to the
-/// curve.
+/// Sort key of each point along the polyline `walk`: index of its closest segment plus the
+/// position on it, extended past the ends of an open polyline (the unclamped position on the
+/// first or last segment); and its distance to the polyline.
 ///
-/// Parameters rather than arc length: the first spine may have a sharp excursion between
-/// two of its data points, which would inflate arc lengths but leaves the order of the feet
-/// alone.
-fn keys(curve: &BSpline<3>, points: &[Point<3>]) -> Vec<(Real, Real)> {
-    let projector = Projector::new(curve);
+/// The pipeline's ordered walk rather than its B-spline: a fit with nearly as many control
+/// points as data can overshoot between two data points, which would scramble the order of
+/// the feet; the walk's centroids are data.
+fn keys(walk: &[Point<3>], closed: bool, points: &[Point<3>]) -> Vec<(Real, Real)> {
+    let index = PolylineIndex::new(walk, closed);
+    let m = walk.len();
     points
         .par_iter()
         .map(|q| {
-            let (u, foot, d) = projector.project(q);
-            // The tangential offset is 0 at an interior foot (orthogonal) and the distance
-            // past the end at an end foot of an open curve; Newton may stop a hair inside the
-            // domain there, so no test on u is made.
-            let dc = curve.derivative(u, 1);
-            let speed2 = dot(&dc, &dc);
-            let key = if speed2 > 0.0 && speed2.is_finite() {
-                u + dot(&sub(q, &foot), &dc) / speed2
-            } else {
-                u
+            let Some(c) = index.closest(q) else {
+                return (0.0, Real::INFINITY);
             };
-            (key, d)
+            let mut t = c.t;
+            if !closed && m >= 2 && (c.segment == 0 || c.segment == m - 2) {
+                let (a, b) = (walk[c.segment], walk[c.segment + 1]);
+                let ab = sub(&b, &a);
+                let l2 = dot(&ab, &ab);
+                if l2 > 0.0 {
+                    let raw = dot(&sub(q, &a), &ab) / l2;
+                    if (c.segment == 0 && raw < 0.0) || (c.segment == m - 2 && raw > 1.0) {
+                        t = raw;
+                    }
+                }
+            }
+            (c.segment as Real + t, c.distance)
         })
         .collect()
 }
@@ -72,34 +78,35 @@ fn keys(curve: &BSpline<3>, points: &[Point<3>]) -> Vec<(Real, Real)> {
 /// Refits the spine to bin centroids of the translated cloud.
 ///
 /// # Algorithm
-/// 1. Every translated point is sorted by the parameter of its foot on `first` (past an
-///    open end, extended along the end tangent). `walk` (the pipeline's fit points) gives
-///    the spine's length, hence the points per unit length.
+/// 1. Every translated point is sorted by the position of its foot on the polyline `walk`
+///    (the pipeline's fit points, closed when `walk_closed`; past an open end, extended along
+///    the end segment). The walk's length gives the points per unit length.
 /// 2. Consecutive runs of `g` points, `g` the larger of [`MIN_BIN_POINTS`] and the count in
 ///    a length of [`BIN_LENGTH_VS_RADIUS`]` × r`, are averaged; an open spine gets, before
 ///    the first and after the last centroid, an end point on the line through the last two
 ///    centroids, at the outermost point's position plus one mean spacing (the ends of the
 ///    pipe, not a centroid half a bin inside them).
-/// 3. Closed when `first` is, or when its two ends are closer than `2r` (open ends of a
+/// 3. Closed when the walk is, or when its two ends are closer than `2r` (open ends of a
 ///    pipe that close cannot be: the surfaces would overlap).
 /// 4. [`fit`] with tolerance [`TOLERANCE_STANDARD_ERRORS`] × (RMS distance of the translated
-///    points to `first`) / √g, the automatic number of control points and `degree`.
+///    points to the walk) / √g, the automatic number of control points (at most two per
+///    radius of spine length) and `degree`.
 ///
 /// # Errors
 /// Those of [`fit`].
 pub fn refit_spine(
-    first: &BSpline<3>,
     walk: &[Point<3>],
+    walk_closed: bool,
     translated: &[Point<3>],
     radius: Real,
     degree: usize,
 ) -> Result<(Fit<3>, Vec<Point<3>>, Refinement)> {
-    let pos = keys(first, translated);
+    let pos = keys(walk, walk_closed, translated);
     let mut order: Vec<usize> = (0..translated.len()).collect();
     order.sort_by(|&a, &b| pos[a].0.total_cmp(&pos[b].0).then(a.cmp(&b)));
     let n = translated.len();
     let mut span: Real = walk.windows(2).map(|w| dist(&w[0], &w[1])).sum();
-    if first.is_closed() && walk.len() > 2 {
+    if walk_closed && walk.len() > 2 {
         span += dist(&walk[walk.len() - 1], &walk[0]);
     }
     let per_length = n as Real / span.max(Real::MIN_POSITIVE);
@@ -120,10 +127,12 @@ pub fn refit_spine(
         centroids.push(c);
     }
     let rms = (pos.iter().map(|p| p.1 * p.1).sum::<Real>() / n as Real).sqrt();
-    let (u0, u1) = first.domain();
-    let gap = dist(&first.evaluate(u0), &first.evaluate(u1));
-    let closed_by_gap = !first.is_closed() && gap < 2.0 * radius;
-    let closed = first.is_closed() || closed_by_gap;
+    let gap = match (walk.first(), walk.last()) {
+        (Some(a), Some(b)) => dist(a, b),
+        _ => Real::INFINITY,
+    };
+    let closed_by_gap = !walk_closed && walk.len() > 2 && gap < 2.0 * radius;
+    let closed = walk_closed || closed_by_gap;
     if !closed && centroids.len() >= 2 {
         // Sampled uniformly along the spine, the outermost point falls short of the true end
         // by one mean spacing on average: the end is estimated as the outermost position plus
@@ -144,7 +153,12 @@ pub fn refit_spine(
         centroids.push(stop);
     }
     let tolerance = TOLERANCE_STANDARD_ERRORS * rms / (g as Real).sqrt();
+    // A pipe's spine cannot bend tighter than its radius (r·κ < 1), so two control points
+    // per radius of length are plenty; the cap keeps a scrambled stretch of centroids from
+    // driving the fit to near-interpolation, where it overshoots.
+    let max_cp = ((2.0 * span / radius).ceil() as usize).max(degree + 2);
     let params = FitParams::default()
+        .with_max_control_points(Some(max_cp))
         .with_degree(degree)
         .with_closed(closed)
         .with_tolerance(tolerance);
