@@ -33,9 +33,11 @@ pub fn orient_towards(points: &[Point<3>], normals: &mut [Point<3>], feet: &[Poi
 /// defaults ([`ReconstructParams::default`]).
 ///
 /// The translated cloud is much thinner than a volume cloud (its half-thickness is about the
-/// perturbation, a few percent of `r`), and the default fit tolerance of the pipeline
-/// (a quarter of the larger of the estimated half-thickness and the point spacing) already
-/// follows it down, so no pipe-specific setting is needed.
+/// perturbation, a few percent of `r`). On it the pipeline's own fit comes close to
+/// interpolating its walk, and its open ends can stop up to one ordering step short. Changing
+/// its parameters does not fix that. Instead [`super::refine::refit_spine`] refits the spine
+/// to bin centroids of the whole translated cloud. The pipeline is used for what it does
+/// well: thinning and ordering.
 pub fn default_spine_params() -> ReconstructParams {
     ReconstructParams::default()
 }
