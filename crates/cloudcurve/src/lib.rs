@@ -21,6 +21,7 @@ pub mod metrics;
 pub mod mls;
 pub mod neighbours;
 pub mod ordering;
+pub mod pipe;
 #[cfg(feature = "plot")]
 pub mod plot;
 pub mod point;
