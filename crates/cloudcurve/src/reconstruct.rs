@@ -194,6 +194,95 @@ pub fn roughness<const D: usize>(pts: &[Point<D>], closed: bool) -> Real {
     *r.select_nth_unstable_by(mid, |a, b| a.total_cmp(b)).1
 }
 
+/// Share of points whose first-pass radius search may end at a cap before the cloud is
+/// refused as not curve-like.
+pub const MAX_CAPPED_SHARE: Real = 0.5;
+
+/// Share of the thin cloud the ordering walk may leave unvisited before the cloud is refused
+/// as falling apart into several parts.
+pub const MAX_UNVISITED_SHARE: Real = 0.05;
+
+/// Refuses a cloud in which most points never found an elongated neighbourhood: uniform
+/// noise, a blob, a filled region. Such a cloud has no centre curve to report.
+fn check_elongated<const D: usize>(thinning: &Thinning<D>, n: usize) -> Result<()> {
+    let Some(first) = thinning.passes.first() else {
+        return Ok(());
+    };
+    let share = first.capped as Real / n as Real;
+    if thinning.params.adaptive && share > MAX_CAPPED_SHARE {
+        return Err(Error::NotCurveLike {
+            reason: format!(
+                "{:.0}% of the points found no elongated neighbourhood (correlation ρ ≥ ρ₀ = {}) \
+                 up to H = {:.4} (h-max), so the cloud looks like noise or a filled region rather \
+                 than a thick curve; if it is a curve thicker than a fifth of its extent, raise \
+                 --h-max or lower --rho0",
+                100.0 * share,
+                thinning.params.rho0,
+                thinning.params.h_max
+            ),
+        });
+    }
+    Ok(())
+}
+
+/// Refuses a thin cloud that the ordering walk covered only in part: it falls apart into
+/// separate pieces (or branches), and one curve through one of them would silently drop the
+/// rest. The message names the pieces, found by cutting the thin cloud's EMST at gaps wider
+/// than the walk can bridge (`2h`).
+fn check_single_component<const D: usize>(
+    thin_points: &[Point<D>],
+    ordering: &Ordering<D>,
+    h: Real,
+) -> Result<()> {
+    let n = thin_points.len();
+    if (ordering.unvisited as Real) <= MAX_UNVISITED_SHARE * n as Real {
+        return Ok(());
+    }
+    let emst = crate::emst::Emst::new(thin_points);
+    let mut parent: Vec<usize> = (0..n).collect();
+    fn find(parent: &mut [usize], mut i: usize) -> usize {
+        while parent[i] != i {
+            parent[i] = parent[parent[i]];
+            i = parent[i];
+        }
+        i
+    }
+    for e in emst.edges().iter().filter(|e| e.length <= 2.0 * h) {
+        let (a, b) = (
+            find(&mut parent, e.a as usize),
+            find(&mut parent, e.b as usize),
+        );
+        if a != b {
+            parent[a.max(b)] = a.min(b);
+        }
+    }
+    let mut sizes = std::collections::BTreeMap::new();
+    for i in 0..n {
+        *sizes.entry(find(&mut parent, i)).or_insert(0usize) += 1;
+    }
+    let mut sizes: Vec<usize> = sizes.into_values().collect();
+    sizes.sort_unstable_by(|a, b| b.cmp(a));
+    let shown: Vec<String> = sizes.iter().take(5).map(|s| s.to_string()).collect();
+    let reason = if sizes.len() > 1 {
+        format!(
+            "the cloud falls apart into {} separate parts (sizes {}{}) with gaps wider than 2h = {:.4}; \
+             reconstruct each part on its own, or raise --h to bridge the gaps",
+            sizes.len(),
+            shown.join(", "),
+            if sizes.len() > 5 { ", …" } else { "" },
+            2.0 * h
+        )
+    } else {
+        format!(
+            "the ordering walk reached only {:.0}% of the thin cloud (h = {:.4}): the cloud \
+             branches or crosses itself, which a single simple curve cannot follow",
+            100.0 * (n - ordering.unvisited) as Real / n as Real,
+            h
+        )
+    };
+    Err(Error::NotCurveLike { reason })
+}
+
 fn translate_curve<const D: usize>(curve: &BSpline<D>, by: &Point<D>) -> Result<BSpline<D>> {
     let cps = curve.control_points().iter().map(|p| add(p, by)).collect();
     BSpline::new(
@@ -267,6 +356,7 @@ pub fn reconstruct<const D: usize>(
 
     let t = Instant::now();
     let mut thinning = thin(&local, &params.thin)?;
+    check_elongated(&thinning, points.len())?;
     let t_thin = ms(t);
 
     let t = Instant::now();
@@ -282,6 +372,7 @@ pub fn reconstruct<const D: usize>(
         },
     )?;
     let t_order = ms(t);
+    check_single_component(&thinning.points, &ordering, h)?;
     let closed = params.closed.unwrap_or(ordering.closed);
     if ordering.fit_points.len() < 2 {
         return Err(Error::NotCurveLike {

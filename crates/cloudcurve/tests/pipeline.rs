@@ -2,3 +2,4 @@
 
 mod invariance;
 mod quality;
+mod refusals;
