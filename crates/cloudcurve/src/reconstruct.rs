@@ -125,10 +125,10 @@ pub fn resolve_order_radius(median_radius: Real, spacing: Real, h0: Real) -> Rea
 }
 
 /// The fit tolerance used when none is given, on the **RMS** distance of the fit points: 0.05 ×
-/// the estimated half-thickness, but not below the fit points' own roughness (see
-/// [`roughness`]). A sparse cloud thins into a slightly wavy curve; asking the spline to
-/// follow it closer than that waviness buys control points that model noise and can tie
-/// small loops.
+/// the estimated half-thickness, but not below `roughness`, the larger of the fit points' own
+/// scatter ([`roughness`]) and the thin cloud's residual (the median `ε*` of the last pass).
+/// A sparse cloud thins into a slightly wavy curve; asking the spline to follow it closer than
+/// that waviness buys control points that model noise and can tie small loops.
 pub fn resolve_fit_tolerance(half_thickness: Real, spacing: Real, roughness: Real) -> Real {
     (0.05 * half_thickness.max(spacing)).max(roughness)
 }
@@ -384,7 +384,8 @@ pub fn reconstruct<const D: usize>(
     }
 
     let t = Instant::now();
-    let residual = roughness(&ordering.fit_points, closed);
+    let residual = roughness(&ordering.fit_points, closed)
+        .max(thinning.passes.last().map_or(0.0, |p| p.median_error));
     let fit_tolerance = params.fit_tolerance.unwrap_or_else(|| {
         resolve_fit_tolerance(thinning.half_thickness, thinning.spacing, residual)
     });
