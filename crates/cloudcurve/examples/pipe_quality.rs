@@ -7,7 +7,7 @@
 //! ```
 
 use cloudcurve::generate::{pipe_surface, Shape3};
-use cloudcurve::metrics::compare_polylines;
+use cloudcurve::metrics::{compare_polylines, supported_span};
 use cloudcurve::pipe::{reconstruct_pipe, PipeParams};
 use std::time::Instant;
 
@@ -38,10 +38,11 @@ fn main() {
                     let kind = if signs { "random signs" } else { "outward" };
                     match reconstruct_pipe(&s.points, s.normals.as_deref(), &params) {
                         Ok(p) => {
+                            let truth = supported_span(&s.centre, s.closed, &s.points);
                             let c = compare_polylines(
                                 &p.spine.samples,
                                 p.spine.closed,
-                                &s.centre,
+                                truth,
                                 s.closed,
                                 r,
                             );

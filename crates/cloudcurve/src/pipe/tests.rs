@@ -3,7 +3,7 @@
 
 use super::*;
 use crate::generate::{pipe_surface, Shape3};
-use crate::metrics::compare_polylines;
+use crate::metrics::{compare_polylines, supported_span};
 use crate::rng::Rng;
 
 /// Perturbation of the radius used by every accuracy test: 2 % of r.
@@ -28,13 +28,9 @@ fn check_pipe(shape: Shape3, n: usize, random_signs: bool, seed: u64) {
         &PipeParams::default().with_seed(seed),
     )
     .unwrap();
-    let c = compare_polylines(
-        &pipe.spine.samples,
-        pipe.spine.closed,
-        &s.centre,
-        s.closed,
-        r,
-    );
+    // Judged against the stretch of the spine the surface points sample (as for curves).
+    let truth = supported_span(&s.centre, s.closed, &s.points);
+    let c = compare_polylines(&pipe.spine.samples, pipe.spine.closed, truth, s.closed, r);
     // The generator moves points by r·p·g, |g| a standard normal truncated at 4: E|g| ≈ √(2/π).
     let applied = PERTURBATION * r * (2.0 / std::f64::consts::PI).sqrt();
     let line = format!(
