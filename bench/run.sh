@@ -6,6 +6,8 @@
 #   SIZES=10000,100000 bench/run.sh   # per-stage sizes
 #   COMPARE_SIZES=10000 bench/run.sh  # comparison sizes
 #   SKIP_STAGES=1 / SKIP_COMPARE=1    # one half only
+#   PROFILE=1 bench/run.sh            # also perf-record `cloudcurve reconstruct` on the 2D
+#                                     # spiral of PROFILE_N (default 10^6) points
 #
 # Installs nothing but registry packages: numpy, scipy, scikit-image, scikit-learn, prinpy and
 # pcurvepy2 from PyPI into target/bench-venv. Results go to bench/results/.
@@ -15,7 +17,9 @@ cd "$(dirname "$0")/.."
 SIZES=${SIZES:-10000,100000,1000000}
 DIMS=${DIMS:-2,3}
 COMPARE_SIZES=${COMPARE_SIZES:-10000,100000,1000000}
-TIMEOUT_S=${TIMEOUT_S:-1800}
+TIMEOUT_S=${TIMEOUT_S:-900}
+# The thinning passes are timed one by one (reruns with 1..P passes) up to this size.
+PASS_DETAIL_MAX=${PASS_DETAIL_MAX:-1000000}
 CAP_S=${CAP_S:-120}
 OUT=bench/results
 mkdir -p "$OUT"
@@ -33,7 +37,7 @@ cargo build --release -p cloudcurve-cli -p cloudcurve-bench
 
 if [[ -z "${SKIP_STAGES:-}" ]]; then
   target/release/cloudcurve-bench --sizes "$SIZES" --dims "$DIMS" --timeout-s "$TIMEOUT_S" \
-    --out "$OUT/stages.json" --markdown "$OUT/stages.md"
+    --pass-detail-max "$PASS_DETAIL_MAX" --out "$OUT/stages.json" --markdown "$OUT/stages.md"
 fi
 
 if [[ -z "${SKIP_COMPARE:-}" ]]; then
@@ -49,4 +53,15 @@ if [[ -z "${SKIP_COMPARE:-}" ]]; then
   "$VENV/bin/python" bench/compare.py --cloudcurve target/release/cloudcurve \
     --sizes "$COMPARE_SIZES" --cap "$CAP_S" --cloudcurve-cap "$TIMEOUT_S" \
     --out "$OUT/compare.json" --markdown "$OUT/compare.md"
+fi
+
+if [[ -n "${PROFILE:-}" ]]; then
+  N=${PROFILE_N:-1000000}
+  W=target/bench-profile
+  mkdir -p "$W"
+  target/release/cloudcurve generate spiral -n "$N" --seed 1 -o "$W/spiral.xyz" --truth "$W/truth.xyz"
+  perf record -g -o "$W/perf.data" -- target/release/cloudcurve reconstruct "$W/spiral.xyz" \
+    -o "$W/out.json" -q --timings
+  perf report -i "$W/perf.data" --no-children --stdio --percent-limit 0.5 2>/dev/null \
+    | head -400 > "$OUT/perf-spiral-$N.txt"
 fi

@@ -105,7 +105,7 @@ pub fn markdown(cases: &[Case]) -> String {
                 Box::new(|r| cell(Some(r.read))),
             ),
             (
-                "EMST of the input (alone)".into(),
+                "EMST of all input points (alone; the pipeline builds it only on the working subset)".into(),
                 Box::new(|r| cell(Some(r.emst))),
             ),
         ];
@@ -137,7 +137,15 @@ pub fn markdown(cases: &[Case]) -> String {
                 "ordering (alone)".into(),
                 Box::new(|r| cell(Some(r.ordering))),
             ),
+            (
+                "ordering in the pipeline (wall)".into(),
+                Box::new(|r| ms(r.pipeline_stage_wall_ms[1])),
+            ),
             ("fit (alone)".into(), Box::new(|r| cell(Some(r.fit)))),
+            (
+                "fit in the pipeline (wall)".into(),
+                Box::new(|r| ms(r.pipeline_stage_wall_ms[2])),
+            ),
             ("JSON write".into(), Box::new(|r| cell(Some(r.write)))),
             (
                 "**total: file in → result out**".into(),
@@ -159,7 +167,7 @@ pub fn markdown(cases: &[Case]) -> String {
         let _ = writeln!(out);
         let _ = writeln!(
             out,
-            "| points | total wall s | total CPU s | CPU/wall | peak RSS MiB | peak bytes/point | passes | ordered pts | ctrl pts | Hausdorff/r | mean/r | coverage |\n|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
+            "| points | total wall s | total CPU s | CPU/wall | peak RSS MiB | peak bytes/point | … before JSON | passes | ordered pts | ctrl pts | Hausdorff/r | mean/r | coverage |\n|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
         );
         for c in &group {
             match &c.result {
@@ -167,13 +175,15 @@ pub fn markdown(cases: &[Case]) -> String {
                     let peak = r.peak_rss_pipeline.unwrap_or(0) as f64;
                     let _ = writeln!(
                         out,
-                        "| {} | {:.2} | {:.2} | {:.2} | {:.0} | {:.0} | {} | {} | {} | {:.3} | {:.3} | {:.1}% |",
+                        "| {} | {:.2} | {:.2} | {:.2} | {:.0} | {:.0} | {} | {} | {} | {} | {:.3} | {:.3} | {:.1}% |",
                         r.points,
                         r.total.wall_ms / 1e3,
                         r.total.cpu_ms / 1e3,
                         r.total.cpu_ms / r.total.wall_ms,
                         peak / (1024.0 * 1024.0),
                         peak / r.points as f64,
+                        r.peak_rss_reconstruct
+                            .map_or("—".to_string(), |b| format!("{:.0}", b as f64 / r.points as f64)),
                         r.passes.len(),
                         r.ordered_points,
                         r.control_points,
@@ -185,7 +195,7 @@ pub fn markdown(cases: &[Case]) -> String {
                 None => {
                     let _ = writeln!(
                         out,
-                        "| {} | {} | | | | | | | | | | |",
+                        "| {} | {} | | | | | | | | | | | |",
                         c.points,
                         c.failure.as_deref().unwrap_or("—")
                     );

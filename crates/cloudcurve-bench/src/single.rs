@@ -5,8 +5,9 @@
 //!
 //! 1. **pipeline** (file in → result out): read the file, [`reconstruct`], render the result
 //!    JSON and write it atomically, as `cloudcurve reconstruct` does; then read `VmHWM`;
-//! 2. **stages alone**, for the CPU time of each stage: the EMST of the input
-//!    ([`Emst::new`]); the thinning run again with `max_passes = 1, 2, …, P` (pass k costs
+//! 2. **stages alone**, for the CPU time of each stage: the EMST of the whole input
+//!    ([`Emst::new`]; not a stage of the pipeline itself, which builds the EMST of the
+//!    thinning's working subset only, but the figure issue 6's EMST target asks for); the thinning run again with `max_passes = 1, 2, …, P` (pass k costs
 //!    T(k) − T(k−1): the passes are a deterministic prefix, since the tolerance is fixed by
 //!    pass 1), skipped above `pass_detail_max` points because it costs P(P+1)/2 passes;
 //!    [`order`] and [`fit`] on the pipeline's own inputs to those stages;
@@ -77,6 +78,10 @@ pub struct SingleResult {
     pub pipeline_stage_wall_ms: [f64; 4],
     /// Peak RSS after the pipeline, before the stages-alone measurements.
     pub peak_rss_pipeline: Option<u64>,
+    /// Peak RSS after [`reconstruct`], before the result JSON is rendered: the share of the
+    /// peak that is the input, the index and the thinning rather than the output text.
+    #[serde(default)]
+    pub peak_rss_reconstruct: Option<u64>,
     /// Peak RSS at the end of the child.
     pub peak_rss_end: Option<u64>,
     /// EMST of the input points, alone.
@@ -124,6 +129,7 @@ fn run_d<const D: usize>(job: &SingleJob, pts: Vec<Point<D>>, read: Cost) -> Res
     };
     let (rec, reconstruct_cost) = timed(|| reconstruct(&pts, &params));
     let rec = rec.context("reconstruct")?;
+    let peak_rss_reconstruct = peak_rss_bytes();
     let (written, write) = timed(|| -> Result<()> {
         let json = result_json::to_json(&rec, false);
         let mut text = serde_json::to_string_pretty(&json)?;
@@ -204,6 +210,7 @@ fn run_d<const D: usize>(job: &SingleJob, pts: Vec<Point<D>>, read: Cost) -> Res
         total: read.plus(reconstruct_cost).plus(write),
         pipeline_stage_wall_ms: [t.thinning, t.ordering, t.fit, t.diagnostics],
         peak_rss_pipeline,
+        peak_rss_reconstruct,
         peak_rss_end: peak_rss_bytes(),
         emst: emst_cost,
         passes,
