@@ -64,4 +64,10 @@ if [[ -n "${PROFILE:-}" ]]; then
     -o "$W/out.json" -q --timings
   perf report -i "$W/perf.data" --no-children --stdio --percent-limit 0.5 2>/dev/null \
     | head -400 > "$OUT/perf-spiral-$N.txt"
+  # Frame-pointer stacks stop at the first frame of the optimised code; DWARF unwinding gives
+  # the callers, from which bench/perf_summary.py folds the shares by stage and by work.
+  perf record -F 499 --call-graph dwarf,16384 -o "$W/perf-dwarf.data" -- \
+    target/release/cloudcurve reconstruct "$W/spiral.xyz" -o "$W/out.json" -q --timings
+  perf script -i "$W/perf-dwarf.data" 2>/dev/null | python3 bench/perf_summary.py \
+    > "$OUT/perf-spiral-$N-summary.txt"
 fi
