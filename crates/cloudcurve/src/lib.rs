@@ -1,11 +1,51 @@
 //! # cloudcurve
 //!
 //! Curve reconstruction from unorganized, thick point clouds after In-Kwon Lee,
-//! *Curve reconstruction from unorganized points*, CAGD 17 (2000) 161–177.
+//! *Curve reconstruction from unorganized points*, CAGD 17 (2000) 161–177, and pipe-surface
+//! reconstruction from points with normals (its §6).
 //!
 //! ```text
 //! points ─► EMST ─► MLS thinning (adaptive H, iterated) ─► ordering ─► B-spline fit
+//!   (§3 Fig. 4)     (§2, §3 Algorithms 1–2, §4 in 3D)       (§5)        (§5; Piegl & Tiller §9.4.1)
 //! ```
+//!
+//! ```
+//! use cloudcurve::generate::{curve2, GenerateParams, Shape2};
+//! use cloudcurve::metrics::compare_polylines;
+//! use cloudcurve::reconstruct::{reconstruct, ReconstructParams};
+//!
+//! // A seeded thick spiral with its true centre curve.
+//! let cloud = curve2(Shape2::Spiral, &GenerateParams { points: 2000, seed: 1, ..Default::default() })?;
+//! // Every parameter automatic; every value used is in `rec.params`.
+//! let rec = reconstruct(&cloud.points, &ReconstructParams::default())?;
+//! assert!(!rec.closed);
+//! assert_eq!(rec.samples.len(), 1000);
+//! let r = cloud.mean_half_thickness;
+//! let err = compare_polylines(&rec.samples, rec.closed, &cloud.centre, cloud.closed, r);
+//! assert!(err.hausdorff < r && err.mean_distance < 0.3 * r);
+//! # Ok::<(), cloudcurve::Error>(())
+//! ```
+//!
+//! ## Modules, one per pipeline stage
+//! - [`emst`]: exact Euclidean minimum spanning tree (2D Delaunay + Kruskal, kd-tree Borůvka in
+//!   any dimension), the connectivity of the MLS neighbourhoods (§3).
+//! - [`mls`]: moving least-squares thinning: EMST-guided neighbourhoods (Algorithm 1), radius by
+//!   correlation (Algorithm 2), the local quadratic step (§2; §4 in 3D), iterated passes.
+//! - [`ordering`]: the walk that orders a thin cloud and detects closed curves (§5).
+//! - [`bspline`]: least-squares B-splines, open with end interpolation or periodic.
+//! - [`reconstruct`]: the whole pipeline with automatic defaults and the refusals of clouds that
+//!   are not curve-like.
+//! - [`pipe`]: pipe surfaces — radius, spine, tube mesh, surface error (§6).
+//! - [`generate`], [`metrics`]: seeded synthetic clouds with known centre curves, and how a
+//!   fit is judged against them.
+//! - [`io`] (feature `io`, default): XYZ/CSV/PLY readers, the `cloudcurve-result` JSON,
+//!   PLY/OBJ/CSV writers, atomic file output. [`plot`] (feature `plot`, default): SVG figures.
+//!
+//! Feature `test-utils` exposes the brute-force oracles (EMST by Prim) to other crates' tests.
+//!
+//! Where we depart from the printed paper (each item documents it at the place): the weight's
+//! `r` is a distance; Algorithm 2 grows `H` *while* `ρ < ρ₀`; regressions are orthogonal
+//! (principal axes) rather than `y = ax + b` / `z = Ax + By + C`.
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]
 #![deny(rustdoc::broken_intra_doc_links)]
