@@ -8,6 +8,9 @@ use std::path::PathBuf;
 #[derive(Debug, Parser)]
 #[command(name = "cloudcurve", version, about, long_about = None)]
 pub struct Cli {
+    /// Worker threads [default: one per core; RAYON_NUM_THREADS also works].
+    #[arg(long, global = true)]
+    pub threads: Option<usize>,
     /// What to do.
     #[command(subcommand)]
     pub command: Command,

@@ -3,6 +3,7 @@
 
 mod args;
 mod commands;
+mod progress;
 mod resolve;
 
 use clap::Parser;
@@ -26,6 +27,15 @@ fn main() -> ExitCode {
 }
 
 fn run(cli: args::Cli) -> anyhow::Result<ExitCode> {
+    if let Some(n) = cli.threads {
+        if n == 0 {
+            anyhow::bail!("--threads must be at least 1");
+        }
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build_global()
+            .map_err(|e| anyhow::anyhow!("--threads {n}: {e}"))?;
+    }
     match cli.command {
         args::Command::Reconstruct(a) => commands::reconstruct::run(&a),
         args::Command::Generate(a) => commands::generate::run(&a),

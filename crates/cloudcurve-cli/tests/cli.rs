@@ -347,3 +347,42 @@ fn pipe_rejects_an_unknown_mesh_extension_and_2d_input() {
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("3D"), "{}", stderr(&o));
 }
+
+#[test]
+fn threads_flag_changes_nothing_in_the_output_and_zero_is_refused() {
+    let d = Dir::new("threads");
+    let input = sample_cloud();
+    for (out, threads) in [("one.json", "1"), ("two.json", "2")] {
+        let o = cloudcurve(
+            &[
+                "--threads",
+                threads,
+                "reconstruct",
+                input.to_str().unwrap(),
+                "-o",
+                out,
+                "-q",
+            ],
+            &d.0,
+        );
+        assert!(o.status.success(), "{}", stderr(&o));
+    }
+    assert_eq!(
+        std::fs::read(d.path("one.json")).unwrap(),
+        std::fs::read(d.path("two.json")).unwrap()
+    );
+    let o = cloudcurve(
+        &[
+            "--threads",
+            "0",
+            "reconstruct",
+            input.to_str().unwrap(),
+            "-o",
+            "z.json",
+        ],
+        &d.0,
+    );
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("--threads"));
+    assert!(!d.path("z.json").exists());
+}

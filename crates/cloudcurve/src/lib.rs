@@ -65,6 +65,7 @@ pub mod pipe;
 #[cfg(feature = "plot")]
 pub mod plot;
 pub mod point;
+pub mod progress;
 pub mod reconstruct;
 pub mod rng;
 

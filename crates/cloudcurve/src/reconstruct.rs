@@ -2,7 +2,7 @@
 
 use crate::bspline::{fit, BSpline, Fit, FitParams, ToleranceCriterion};
 use crate::error::{Error, Result};
-use crate::mls::{thin, ThinParams, Thinning};
+use crate::mls::{thin_with, ThinParams, Thinning};
 use crate::ordering::{order, OrderParams, Ordering};
 use crate::point::{add, dot, sub, validate_finite, Aabb, Point, Real};
 use serde::Serialize;
@@ -318,6 +318,18 @@ pub fn reconstruct<const D: usize>(
     points: &[Point<D>],
     params: &ReconstructParams,
 ) -> Result<Reconstruction<D>> {
+    reconstruct_with(points, params, &crate::progress::NoProgress)
+}
+
+/// [`reconstruct`], reporting the thinning passes and the later stages to `progress`.
+///
+/// # Errors
+/// As [`reconstruct`].
+pub fn reconstruct_with<const D: usize>(
+    points: &[Point<D>],
+    params: &ReconstructParams,
+    progress: &dyn crate::progress::Progress,
+) -> Result<Reconstruction<D>> {
     validate_finite(points)?;
     params.thin.validate()?;
     if let Some(h) = params.order_h {
@@ -355,11 +367,12 @@ pub fn reconstruct<const D: usize>(
     translate(&mut local, &neg);
 
     let t = Instant::now();
-    let mut thinning = thin(&local, &params.thin)?;
+    let mut thinning = thin_with(&local, &params.thin, progress)?;
     check_elongated(&thinning, points.len())?;
     let t_thin = ms(t);
 
     let t = Instant::now();
+    progress.start("ordering", 1);
     let h = params.order_h.unwrap_or_else(|| {
         let last_radius = thinning.passes.last().map_or(0.0, |p| p.median_radius);
         resolve_order_radius(last_radius, thinning.spacing, thinning.params.h0)
@@ -371,6 +384,7 @@ pub fn reconstruct<const D: usize>(
             ..OrderParams::new(h)
         },
     )?;
+    progress.finish();
     let t_order = ms(t);
     check_single_component(&thinning.points, &ordering, h)?;
     let closed = params.closed.unwrap_or(ordering.closed);
@@ -384,6 +398,7 @@ pub fn reconstruct<const D: usize>(
     }
 
     let t = Instant::now();
+    progress.start("B-spline fit", 1);
     let residual = roughness(&ordering.fit_points, closed)
         .max(thinning.passes.last().map_or(0.0, |p| p.median_error));
     let fit_tolerance = params.fit_tolerance.unwrap_or_else(|| {
@@ -402,6 +417,7 @@ pub fn reconstruct<const D: usize>(
         ..FitParams::default()
     };
     let mut fitted = fit(&ordering.fit_points, &fit_params)?;
+    progress.finish();
     let t_fit = ms(t);
 
     let t = Instant::now();

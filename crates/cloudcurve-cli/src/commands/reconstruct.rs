@@ -5,21 +5,22 @@ use crate::args::ReconstructArgs;
 use crate::resolve::reconstruct_params;
 use anyhow::{bail, Result};
 use cloudcurve::io::{self, result_json};
-use cloudcurve::reconstruct::{reconstruct, Reconstruction};
+use cloudcurve::reconstruct::{reconstruct_with, Reconstruction};
 use std::path::PathBuf;
 
 /// Runs the command.
 pub fn run(a: &ReconstructArgs) -> Result<()> {
     let params = reconstruct_params(a)?;
     let table = io::read_points(&a.input)?;
+    let bars = crate::progress::Bars::new(a.quiet);
     match table.dimension {
         2 => {
             let pts = table.points::<2>();
-            finish(a, &pts, reconstruct(&pts, &params)?)
+            finish(a, &pts, reconstruct_with(&pts, &params, &bars)?)
         }
         3 => {
             let pts = table.points::<3>();
-            finish(a, &pts, reconstruct(&pts, &params)?)
+            finish(a, &pts, reconstruct_with(&pts, &params, &bars)?)
         }
         d => bail!(
             "{}: {d}-dimensional points are not supported",

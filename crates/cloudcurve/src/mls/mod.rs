@@ -10,5 +10,5 @@ pub mod weights;
 pub use adaptive_radius::{collect_adaptive, RadiusOutcome, RadiusSearch};
 pub use collect::{Collector, Connectivity, Neighbourhood};
 pub use regression::{mls_step, Step};
-pub use thinning::{thin, PassReport, ThinParams, Thinning};
+pub use thinning::{thin, thin_with, PassReport, ThinParams, Thinning};
 pub use weights::Weight;

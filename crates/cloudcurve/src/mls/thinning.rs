@@ -351,6 +351,19 @@ impl ThinParams {
 /// [`Error::InvalidParameter`] for out-of-range parameters; [`Error::TooFewPoints`] for
 /// fewer than 2 points.
 pub fn thin<const D: usize>(points: &[Point<D>], params: &ThinParams) -> Result<Thinning<D>> {
+    thin_with(points, params, &crate::progress::NoProgress)
+}
+
+/// [`thin`], reporting each pass to `progress` (one unit per point).
+///
+/// # Errors
+/// As [`thin`].
+pub fn thin_with<const D: usize>(
+    points: &[Point<D>],
+    params: &ThinParams,
+    progress: &dyn crate::progress::Progress,
+) -> Result<Thinning<D>> {
+    use crate::progress::PROGRESS_CHUNK;
     params.validate()?;
     let n = points.len();
     if n < 2 {
@@ -420,6 +433,10 @@ pub fn thin<const D: usize>(points: &[Point<D>], params: &ThinParams) -> Result<
     let mut half_thickness = 0.0;
     let pool = ScratchPool::new(work.len());
     for pass in 1..=params.max_passes {
+        progress.start(
+            &format!("thinning pass {pass}/{}", params.max_passes),
+            n as u64,
+        );
         // One EMST (or kd-tree) of the working points per pass; every point of the cloud is
         // then moved against it, all from the positions of the previous pass.
         let wpos: Vec<Point<D>> = if full {
@@ -453,6 +470,9 @@ pub fn thin<const D: usize>(points: &[Point<D>], params: &ThinParams) -> Result<
             .into_par_iter()
             .map(|k| {
                 let i = if full { k } else { work[k] };
+                if full && k % PROGRESS_CHUNK == PROGRESS_CHUNK - 1 {
+                    progress.advance(PROGRESS_CHUNK as u64);
+                }
                 pool.with(|c| {
                     let out =
                         collect_adaptive(c, wp, &connectivity, k, &wp[k], &search, start_radii[i]);
@@ -468,6 +488,9 @@ pub fn thin<const D: usize>(points: &[Point<D>], params: &ThinParams) -> Result<
             Some(index) => (0..n)
                 .into_par_iter()
                 .map(|i| {
+                    if i % PROGRESS_CHUNK == PROGRESS_CHUNK - 1 {
+                        progress.advance(PROGRESS_CHUNK as u64);
+                    }
                     let k = match work_of[i] {
                         u32::MAX => index.nearest(&cur[i], 1)[0].0,
                         k => k as usize,
@@ -481,6 +504,7 @@ pub fn thin<const D: usize>(points: &[Point<D>], params: &ThinParams) -> Result<
                 })
                 .collect(),
         };
+        progress.finish();
         let errors: Vec<Real> = steps
             .iter()
             .map(|s| s.0.map(|st| st.error).unwrap_or(0.0))
