@@ -53,6 +53,19 @@ impl<const D: usize> NeighbourIndex<D> {
             .visit(|r| f(r.item as usize, r.distance));
     }
 
+    /// The nearest point of `q` as `(index, squared distance)`, without allocating.
+    pub fn nearest_one(&self, q: &Point<D>) -> Option<(usize, Real)> {
+        if self.len == 0 {
+            return None;
+        }
+        let r = self
+            .tree
+            .query(q)
+            .nearest_one::<SquaredEuclidean<Real>>()
+            .execute();
+        Some((r.item as usize, r.distance))
+    }
+
     /// The `k` nearest points of `q` as `(index, squared distance)`, nearest first.
     pub fn nearest(&self, q: &Point<D>, k: usize) -> Vec<(usize, Real)> {
         let Some(k) = NonZero::new(k.min(self.len)) else {

@@ -59,7 +59,9 @@ pub struct Ordering<const D: usize> {
     pub closed: bool,
     /// The start point of the walk.
     pub start: usize,
-    /// Thin points never within `h` of the walk (other components, stragglers).
+    /// Thin points never within `h` of the walk (other components, stragglers). For a cloud
+    /// thinned through a working subset, the walk runs on the subset and this counts subset
+    /// points.
     pub unvisited: usize,
 }
 

@@ -377,8 +377,21 @@ pub fn reconstruct_with<const D: usize>(
         let last_radius = thinning.passes.last().map_or(0.0, |p| p.median_radius);
         resolve_order_radius(last_radius, thinning.spacing, thinning.params.h0)
     });
+    // A large cloud is ordered through its thinned working subset: the walk and the fit points
+    // need the thin curve's shape, not every one of its points.
+    let subset: Vec<Point<D>>;
+    let walk_points = if thinning.work.is_empty() {
+        &thinning.points
+    } else {
+        subset = thinning
+            .work
+            .iter()
+            .map(|&i| thinning.points[i as usize])
+            .collect();
+        &subset
+    };
     let mut ordering = order(
-        &thinning.points,
+        walk_points,
         &OrderParams {
             seed: params.seed,
             ..OrderParams::new(h)
@@ -386,7 +399,13 @@ pub fn reconstruct_with<const D: usize>(
     )?;
     progress.finish();
     let t_order = ms(t);
-    check_single_component(&thinning.points, &ordering, h)?;
+    check_single_component(walk_points, &ordering, h)?;
+    if !thinning.work.is_empty() {
+        for i in ordering.indices.iter_mut() {
+            *i = thinning.work[*i as usize];
+        }
+        ordering.start = thinning.work[ordering.start] as usize;
+    }
     let closed = params.closed.unwrap_or(ordering.closed);
     if ordering.fit_points.len() < 2 {
         return Err(Error::NotCurveLike {

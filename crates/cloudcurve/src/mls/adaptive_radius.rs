@@ -145,6 +145,52 @@ pub fn collect_adaptive<const D: usize>(
     }
 }
 
+/// Algorithm 2 over plain ball neighbourhoods given as a list of neighbours sorted by
+/// distance (`(index, squared distance)`, as a k-nearest query returns them): the same radius
+/// [`collect_adaptive`] finds with [`Connectivity::Ball`], from one query instead of one per
+/// growth step. A list holding `max_neighbours` entries counts as capped once exhausted.
+pub fn ball_radius_from_sorted<const D: usize>(
+    points: &[Point<D>],
+    star: &Point<D>,
+    sorted: &[(usize, Real)],
+    search: &RadiusSearch,
+    h_start: Real,
+) -> RadiusOutcome {
+    let mut moments = Moments::<D> {
+        n: 0,
+        sum: [0.0; D],
+        sq: [[0.0; D]; D],
+    };
+    let mut h = h_start.clamp(search.h0, search.h_max);
+    let mut k = 0;
+    loop {
+        while k < sorted.len() && sorted[k].1 < h * h {
+            moments.add(&sub(&points[sorted[k].0], star));
+            k += 1;
+        }
+        let rho = if moments.n >= 2 {
+            moments.correlation()
+        } else {
+            0.0
+        };
+        if !search.adaptive || (moments.n >= search.min_neighbours && rho >= search.rho0) {
+            return RadiusOutcome {
+                h,
+                rho,
+                capped: false,
+            };
+        }
+        if h >= search.h_max || moments.n >= search.max_neighbours {
+            return RadiusOutcome {
+                h,
+                rho,
+                capped: true,
+            };
+        }
+        h = (h + search.eps_h).min(search.h_max);
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -198,6 +244,33 @@ mod tests {
             "{pearson} vs {}",
             m.correlation()
         );
+    }
+
+    #[test]
+    fn sorted_ball_search_equals_the_incremental_one() {
+        let mut rng = Rng::new(8);
+        let pts: Vec<[Real; 2]> = (0..3000)
+            .map(|_| [rng.range(-10.0, 10.0), rng.range(-0.3, 0.3)])
+            .collect();
+        let index = NeighbourIndex::new(&pts).unwrap();
+        let conn = Connectivity::Ball(&index);
+        let mut c = Collector::new(pts.len());
+        let search = RadiusSearch {
+            h0: 0.05,
+            eps_h: 0.05,
+            rho0: 0.7,
+            h_max: 3.0,
+            min_neighbours: 12,
+            max_neighbours: 400,
+            adaptive: true,
+        };
+        for i in (0..pts.len()).step_by(97) {
+            let a = collect_adaptive(&mut c, &pts, &conn, i, &pts[i], &search, 0.05);
+            let sorted = index.nearest(&pts[i], search.max_neighbours);
+            let b = ball_radius_from_sorted(&pts, &pts[i], &sorted, &search, 0.05);
+            assert_eq!(a.h, b.h, "point {i}");
+            assert_eq!(a.capped, b.capped, "point {i}");
+        }
     }
 
     #[test]

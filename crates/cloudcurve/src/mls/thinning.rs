@@ -1,6 +1,6 @@
 //! Iterated MLS thinning of a whole cloud (paper §3, Fig. 9; DESIGN §1.5).
 
-use super::adaptive_radius::{collect_adaptive, RadiusSearch};
+use super::adaptive_radius::{ball_radius_from_sorted, collect_adaptive, RadiusSearch};
 use super::collect::{Collector, Connectivity, Neighbourhood};
 use super::regression::mls_step;
 use super::weights::Weight;
@@ -138,6 +138,9 @@ pub struct Thinning<const D: usize> {
     /// Estimated mean half-thickness of the input: twice the median first-pass `ε*` (for
     /// points uniform across a band of half-width r the mean offset is r/2).
     pub half_thickness: Real,
+    /// Indices of the working subset (see [`ThinParams::work_points`]), ascending; empty when
+    /// every point was used.
+    pub work: Vec<u32>,
 }
 
 /// One scratch collector per rayon worker, so that the per-point work allocates nothing.
@@ -210,11 +213,12 @@ fn pilot_h0<const D: usize>(
         max_neighbours: params.max_neighbours,
         adaptive: true,
     };
-    let conn = Connectivity::Ball(index);
-    let pool = ScratchPool::new(n);
     let radii: Vec<Real> = chosen
         .par_iter()
-        .map(|&i| pool.with(|c| collect_adaptive(c, points, &conn, i, &points[i], &search, d10).h))
+        .map(|&i| {
+            let sorted = index.nearest(&points[i], search.max_neighbours.min(n));
+            ball_radius_from_sorted(points, &points[i], &sorted, &search, d10).h
+        })
         .collect();
     (PILOT_SHARE * median(radii)).max(d10)
 }
@@ -492,7 +496,7 @@ pub fn thin_with<const D: usize>(
                         progress.advance(PROGRESS_CHUNK as u64);
                     }
                     let k = match work_of[i] {
-                        u32::MAX => index.nearest(&cur[i], 1)[0].0,
+                        u32::MAX => index.nearest_one(&cur[i]).map_or(0, |x| x.0),
                         k => k as usize,
                     };
                     let (step, out, count) = work_steps[k];
@@ -553,5 +557,10 @@ pub fn thin_with<const D: usize>(
         params: resolved,
         spacing,
         half_thickness,
+        work: if full {
+            Vec::new()
+        } else {
+            work.iter().map(|&i| i as u32).collect()
+        },
     })
 }
