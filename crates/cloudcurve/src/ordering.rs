@@ -59,9 +59,9 @@ pub struct Ordering<const D: usize> {
     pub closed: bool,
     /// The start point of the walk.
     pub start: usize,
-    /// Thin points never within `h` of the walk (other components, stragglers). For a cloud
-    /// thinned through a working subset, the walk runs on the subset and this counts subset
-    /// points.
+    /// Thin points never within `h` of the walk (other components, stragglers). For a thin
+    /// cloud of more than [`crate::reconstruct::ORDER_POINTS`] points the walk runs on a
+    /// subsample of that size and this counts subsample points.
     pub unvisited: usize,
 }
 

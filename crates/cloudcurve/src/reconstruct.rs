@@ -126,7 +126,8 @@ pub fn resolve_order_radius(median_radius: Real, spacing: Real, h0: Real) -> Rea
 
 /// The fit tolerance used when none is given, on the **RMS** distance of the fit points: 0.05 ×
 /// the estimated half-thickness, but not below `roughness`, the larger of the fit points' own
-/// scatter ([`roughness`]) and the thin cloud's residual (the median `ε*` of the last pass).
+/// scatter ([`roughness`]) and the thin cloud's residual (the median `ε*` of the last pass,
+/// discounted for the averaging behind each fit point, see [`SHARED_WAVINESS`]).
 /// A sparse cloud thins into a slightly wavy curve; asking the spline to follow it closer than
 /// that waviness buys control points that model noise and can tie small loops.
 pub fn resolve_fit_tolerance(half_thickness: Real, spacing: Real, roughness: Real) -> Real {
@@ -193,6 +194,17 @@ pub fn roughness<const D: usize>(pts: &[Point<D>], closed: bool) -> Real {
     let mid = r.len() / 2;
     *r.select_nth_unstable_by(mid, |a, b| a.total_cmp(b)).1
 }
+
+/// Number of thin points around a fit point that share their waviness (see
+/// [`resolve_fit_tolerance`]): the thin cloud's residual floors the fit tolerance in full for
+/// fit points averaging up to this many thin points, and by `√(SHARED_WAVINESS / k)` for `k`
+/// more. Chosen on the generated families so that 1,000-point clouds give smooth curves and
+/// 100,000-point clouds accurate ones (QUALITY.md).
+pub const SHARED_WAVINESS: Real = 10.0;
+
+/// Largest thin cloud ordered point by point; a larger one is ordered through a subsample of
+/// about this many points.
+pub const ORDER_POINTS: usize = 100_000;
 
 /// Share of points whose first-pass radius search may end at a cap before the cloud is
 /// refused as not curve-like.
@@ -377,14 +389,22 @@ pub fn reconstruct_with<const D: usize>(
         let last_radius = thinning.passes.last().map_or(0.0, |p| p.median_radius);
         resolve_order_radius(last_radius, thinning.spacing, thinning.params.h0)
     });
-    // A large cloud is ordered through its thinned working subset: the walk and the fit points
-    // need the thin curve's shape, not every one of its points.
+    // A very large thin cloud is ordered through an order-independent subsample of about
+    // ORDER_POINTS of its points: the walk and the fit points need the thin curve's shape, and
+    // at that density its centroids are already far below the cloud's residual.
+    let order_subset: Vec<u32> = if thinning.points.len() > ORDER_POINTS {
+        crate::mls::thinning::working_subset(&thinning.points, ORDER_POINTS)
+            .into_iter()
+            .map(|i| i as u32)
+            .collect()
+    } else {
+        Vec::new()
+    };
     let subset: Vec<Point<D>>;
-    let walk_points = if thinning.work.is_empty() {
+    let walk_points = if order_subset.is_empty() {
         &thinning.points
     } else {
-        subset = thinning
-            .work
+        subset = order_subset
             .iter()
             .map(|&i| thinning.points[i as usize])
             .collect();
@@ -400,11 +420,11 @@ pub fn reconstruct_with<const D: usize>(
     progress.finish();
     let t_order = ms(t);
     check_single_component(walk_points, &ordering, h)?;
-    if !thinning.work.is_empty() {
+    if !order_subset.is_empty() {
         for i in ordering.indices.iter_mut() {
-            *i = thinning.work[*i as usize];
+            *i = order_subset[*i as usize];
         }
-        ordering.start = thinning.work[ordering.start] as usize;
+        ordering.start = order_subset[ordering.start] as usize;
     }
     let closed = params.closed.unwrap_or(ordering.closed);
     if ordering.fit_points.len() < 2 {
@@ -418,8 +438,12 @@ pub fn reconstruct_with<const D: usize>(
 
     let t = Instant::now();
     progress.start("B-spline fit", 1);
+    // The thin cloud's residual, discounted for the averaging behind each fit point: about
+    // the first ten thin points of a fit point share their waviness, the rest average it out.
+    let per_fit_point = thinning.points.len() as Real / ordering.fit_points.len().max(1) as Real;
+    let averaging = (SHARED_WAVINESS / per_fit_point).sqrt().min(1.0);
     let residual = roughness(&ordering.fit_points, closed)
-        .max(thinning.passes.last().map_or(0.0, |p| p.median_error));
+        .max(averaging * thinning.passes.last().map_or(0.0, |p| p.median_error));
     let fit_tolerance = params.fit_tolerance.unwrap_or_else(|| {
         resolve_fit_tolerance(thinning.half_thickness, thinning.spacing, residual)
     });

@@ -238,7 +238,7 @@ fn coordinate_hash<const D: usize>(p: &Point<D>) -> u64 {
 /// Indices (ascending) of an order-independent subsample of about `target` points: those
 /// whose coordinate hash falls below `target / n` of the hash range. All points when
 /// `n ≤ target`.
-fn working_subset<const D: usize>(points: &[Point<D>], target: usize) -> Vec<usize> {
+pub(crate) fn working_subset<const D: usize>(points: &[Point<D>], target: usize) -> Vec<usize> {
     let n = points.len();
     if n <= target {
         return (0..n).collect();
