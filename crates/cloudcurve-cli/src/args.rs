@@ -68,6 +68,9 @@ pub struct ReconstructArgs {
     /// Also write the curve samples as CSV (with their parameters).
     #[arg(long, value_name = "FILE.csv")]
     pub samples_csv: Option<PathBuf>,
+    /// Refuse input files with more points than this (a guard against absurd inputs).
+    #[arg(long, value_name = "N", default_value_t = cloudcurve::io::DEFAULT_MAX_POINTS)]
+    pub max_points: usize,
     /// Seed of every random choice (the ordering's start point).
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
@@ -196,6 +199,9 @@ pub struct PipeArgs {
     /// The pipe radius [default: estimated from the normals and the spine].
     #[arg(long)]
     pub radius: Option<f64>,
+    /// Refuse input files with more points than this (a guard against absurd inputs).
+    #[arg(long, value_name = "N", default_value_t = cloudcurve::io::DEFAULT_MAX_POINTS)]
+    pub max_points: usize,
     /// Seed of every random choice (the spine ordering's start point).
     #[arg(long, default_value_t = 0)]
     pub seed: u64,

@@ -73,12 +73,15 @@ pub enum Error {
     #[error(transparent)]
     Read(#[from] crate::io::ReadError),
     /// Writing an output file failed.
-    #[error("cannot write {path}: {source}")]
+    ///
+    /// The message of the underlying error is part of the display, so it is not also a
+    /// [`source`](std::error::Error::source) (a printed error chain does not repeat it).
+    #[error("cannot write {path}: {error}")]
     Write {
         /// The output path.
         path: String,
         /// The underlying error.
-        source: std::io::Error,
+        error: std::io::Error,
     },
 }
 

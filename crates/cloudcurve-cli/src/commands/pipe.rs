@@ -1,6 +1,6 @@
 //! `cloudcurve pipe`: pipe-surface reconstruction (paper §6).
 
-use super::write_file;
+use super::{about_input, write_file};
 use crate::args::PipeArgs;
 use anyhow::{bail, Result};
 use cloudcurve::io;
@@ -11,7 +11,8 @@ use std::path::PathBuf;
 pub fn run(a: &PipeArgs) -> Result<()> {
     // Check the mesh extension before the (long) reconstruction.
     let mesh_format = a.mesh.as_deref().map(MeshFormat::from_path).transpose()?;
-    let table = io::read_points(&a.input)?;
+    let options = io::ReadOptions::default().with_max_points(a.max_points);
+    let table = io::read_points_with(&a.input, &options)?;
     if table.dimension != 3 {
         bail!(
             "{}: a pipe surface needs 3D points (x y z, with nx ny nz normals), got {} columns of coordinates",
@@ -23,7 +24,8 @@ pub fn run(a: &PipeArgs) -> Result<()> {
     let params = PipeParams::default()
         .with_radius(a.radius)
         .with_seed(a.seed);
-    let pipe = reconstruct_pipe(&points, table.normals.as_deref(), &params)?;
+    let pipe = reconstruct_pipe(&points, table.normals.as_deref(), &params)
+        .map_err(|e| about_input(e, &table.source_name))?;
 
     // Render every output in memory first, so that a failure leaves no output at all.
     let mut outputs: Vec<(PathBuf, Vec<u8>)> = Vec::new();

@@ -1,6 +1,6 @@
 //! `cloudcurve reconstruct`.
 
-use super::write_file;
+use super::{about_input, write_file};
 use crate::args::ReconstructArgs;
 use crate::resolve::reconstruct_params;
 use anyhow::{bail, Result};
@@ -11,15 +11,18 @@ use std::path::PathBuf;
 /// Runs the command.
 pub fn run(a: &ReconstructArgs) -> Result<()> {
     let params = reconstruct_params(a)?;
-    let table = io::read_points(&a.input)?;
+    let options = io::ReadOptions::default().with_max_points(a.max_points);
+    let table = io::read_points_with(&a.input, &options)?;
     match table.dimension {
         2 => {
             let pts = table.points::<2>();
-            finish(a, &pts, reconstruct(&pts, &params)?)
+            let rec = reconstruct(&pts, &params).map_err(|e| about_input(e, &table.source_name))?;
+            finish(a, &pts, rec)
         }
         3 => {
             let pts = table.points::<3>();
-            finish(a, &pts, reconstruct(&pts, &params)?)
+            let rec = reconstruct(&pts, &params).map_err(|e| about_input(e, &table.source_name))?;
+            finish(a, &pts, rec)
         }
         d => bail!(
             "{}: {d}-dimensional points are not supported",

@@ -44,9 +44,9 @@ pub fn write_atomic(
     path: &Path,
     write: impl FnOnce(&mut dyn Write) -> io::Result<()>,
 ) -> Result<(), Error> {
-    let fail = |source: io::Error| Error::Write {
+    let fail = |error: io::Error| Error::Write {
         path: path.display().to_string(),
-        source,
+        error,
     };
     let Some(name) = path.file_name() else {
         return Err(fail(io::Error::new(
@@ -58,7 +58,9 @@ pub fn write_atomic(
         Some(d) if !d.as_os_str().is_empty() => d,
         _ => Path::new("."),
     };
-    let (file, guard) = create_temp(dir, &name.to_string_lossy()).map_err(fail)?;
+    let (file, guard) = create_temp(dir, &name.to_string_lossy())
+        .map_err(|e| explain_dir_error(dir, e))
+        .map_err(fail)?;
     let mut out = BufWriter::new(file);
     write(&mut out).map_err(fail)?;
     let file = out.into_inner().map_err(|e| fail(e.into_error()))?;
@@ -72,6 +74,20 @@ pub fn write_atomic(
         let _ = d.sync_all();
     }
     Ok(())
+}
+
+/// Says what is wrong with the output directory `dir` when a file cannot be created in it
+/// because it is missing or is not a directory; other errors pass through.
+fn explain_dir_error(dir: &Path, e: io::Error) -> io::Error {
+    let what = match e.kind() {
+        io::ErrorKind::NotFound => "does not exist",
+        io::ErrorKind::NotADirectory => "is not a directory",
+        _ => return e,
+    };
+    io::Error::new(
+        e.kind(),
+        format!("the output directory {} {what}", dir.display()),
+    )
 }
 
 /// Creates a new temporary file in `dir` for the target `name`.

@@ -157,7 +157,10 @@ pub enum ReadErrorKind {
     #[error("no points")]
     NoPoints,
     /// More points than [`ReadOptions::max_points`](super::ReadOptions::max_points).
-    #[error("more than {limit} points (the limit of this reader)")]
+    #[error(
+        "more than {limit} points, the most this reader accepts (ReadOptions::max_points; \
+         raise it with --max-points on the command line)"
+    )]
     TooManyPoints {
         /// The limit.
         limit: usize,

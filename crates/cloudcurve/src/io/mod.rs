@@ -218,11 +218,12 @@ pub fn read_points_with(path: &Path, options: &ReadOptions) -> Result<PointTable
     let format = format_for_path(path)?;
     let name = path.display().to_string();
     let file = File::open(path).map_err(|e| ReadError::new(&name, ReadErrorKind::Open(e)))?;
-    let size = file
-        .metadata()
-        .ok()
-        .filter(|m| m.is_file())
-        .map(|m| m.len());
+    let metadata = file.metadata().ok();
+    if metadata.as_ref().is_some_and(|m| m.is_dir()) {
+        let e = io::Error::new(io::ErrorKind::IsADirectory, "it is a directory, not a file");
+        return Err(ReadError::new(&name, ReadErrorKind::Open(e)));
+    }
+    let size = metadata.filter(|m| m.is_file()).map(|m| m.len());
     let reader = BufReader::with_capacity(1 << 16, file);
     read_any(reader, format, &name, options, size)
 }

@@ -871,7 +871,7 @@ mod tests {
         assert_eq!(
             e.to_string(),
             format!(
-                "c.ply:3: more than {} points (the limit of this reader)",
+                "c.ply:3: more than {} points, the most this reader accepts (ReadOptions::max_points; raise it with --max-points on the command line)",
                 super::super::DEFAULT_MAX_POINTS
             )
         );

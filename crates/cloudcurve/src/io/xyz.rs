@@ -445,7 +445,7 @@ mod tests {
         let e = read_text(Cursor::new("1 2\n3 4\n5 6\n"), "a.xyz", &options).unwrap_err();
         assert_eq!(
             e.to_string(),
-            "a.xyz:3: more than 2 points (the limit of this reader)"
+            "a.xyz:3: more than 2 points, the most this reader accepts (ReadOptions::max_points; raise it with --max-points on the command line)"
         );
     }
 
