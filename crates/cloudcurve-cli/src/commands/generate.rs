@@ -1,6 +1,6 @@
 //! `cloudcurve generate`.
 
-use super::write_file;
+use super::write_files;
 use crate::args::GenerateArgs;
 use anyhow::{bail, Result};
 use cloudcurve::generate::{self, GenerateParams, Shape2, Shape3, Synthetic, Thickness};
@@ -73,10 +73,9 @@ fn write<const D: usize>(a: &GenerateArgs, s: &Synthetic<D>) -> Result<()> {
         Some(p) => Some((p, encode(p, &s.centre)?)),
         None => None,
     };
-    write_file(&a.output, &cloud)?;
-    if let Some((p, b)) = truth {
-        write_file(p, &b)?;
-    }
+    let mut outputs = vec![(a.output.clone(), cloud)];
+    outputs.extend(truth.map(|(p, b)| (p.clone(), b)));
+    write_files(&outputs)?;
     eprintln!(
         "cloudcurve: wrote {} points of {} ({}, mean half-thickness {:.4}) to {}",
         s.points.len(),
@@ -137,10 +136,9 @@ fn write_pipe(a: &GenerateArgs, s: &Synthetic<3>) -> Result<()> {
         }
         None => None,
     };
-    write_file(&a.output, &cloud)?;
-    if let Some((p, b)) = truth {
-        write_file(p, &b)?;
-    }
+    let mut outputs = vec![(a.output.clone(), cloud)];
+    outputs.extend(truth.map(|(p, b)| (p.clone(), b)));
+    write_files(&outputs)?;
     eprintln!(
         "cloudcurve: wrote {} points with normals of {} ({}, radius {:.4}) to {}",
         s.points.len(),

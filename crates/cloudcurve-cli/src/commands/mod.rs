@@ -5,12 +5,13 @@ pub mod pipe;
 pub mod reconstruct;
 
 use anyhow::Result;
-use std::path::Path;
+use std::path::PathBuf;
 
-/// Writes `bytes` to `path` atomically (temporary file in the same directory, then rename).
-/// The library's error already names the path.
-pub fn write_file(path: &Path, bytes: &[u8]) -> Result<()> {
-    Ok(cloudcurve::io::write_atomic(path, |w| w.write_all(bytes))?)
+/// Writes every output of a run atomically and all-or-nothing: when one cannot be written,
+/// none is ([`cloudcurve::io::write_files_atomic`]); the
+/// library's error names the path.
+pub fn write_files(outputs: &[(PathBuf, Vec<u8>)]) -> Result<()> {
+    Ok(cloudcurve::io::write_files_atomic(outputs)?)
 }
 
 /// A library error about the points of `source_name`, prefixed with the file name so the

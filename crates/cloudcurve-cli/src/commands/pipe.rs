@@ -1,6 +1,6 @@
 //! `cloudcurve pipe`: pipe-surface reconstruction (paper §6).
 
-use super::{about_input, write_file};
+use super::{about_input, write_files};
 use crate::args::PipeArgs;
 use anyhow::{bail, Result};
 use cloudcurve::io;
@@ -49,9 +49,7 @@ pub fn run(a: &PipeArgs) -> Result<()> {
         mesh.write(&mut b, format, &comment)?;
         outputs.push((path.clone(), b));
     }
-    for (path, bytes) in &outputs {
-        write_file(path, bytes)?;
-    }
+    write_files(&outputs)?;
     if !a.quiet {
         eprintln!(
             "cloudcurve: {} surface points ({}) → radius {:.6} ± {:.6} ({}) → {} spine of length {:.4}, {} control points → surface error mean {:.5}, RMS {:.5}, max {:.5}{} → {}",

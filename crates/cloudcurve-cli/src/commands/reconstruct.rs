@@ -1,6 +1,6 @@
 //! `cloudcurve reconstruct`.
 
-use super::{about_input, write_file};
+use super::{about_input, write_files};
 use crate::args::ReconstructArgs;
 use crate::resolve::reconstruct_params;
 use anyhow::{bail, Result};
@@ -67,9 +67,7 @@ fn finish<const D: usize>(
         io::write_samples_csv(&mut b, &rec.samples, None)?;
         outputs.push((path.clone(), b));
     }
-    for (path, bytes) in &outputs {
-        write_file(path, bytes)?;
-    }
+    write_files(&outputs)?;
     if !a.quiet {
         let last = rec.thinning.passes.last();
         eprintln!(

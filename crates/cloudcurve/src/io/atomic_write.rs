@@ -44,10 +44,52 @@ pub fn write_atomic(
     path: &Path,
     write: impl FnOnce(&mut dyn Write) -> io::Result<()>,
 ) -> Result<(), Error> {
-    let fail = |error: io::Error| Error::Write {
+    stage(path, write)?.commit()
+}
+
+/// Writes several files so that a failure leaves none of them changed: every file is first
+/// written completely to its temporary file (as in [`write_atomic`]), and only when all of
+/// them are ready are they renamed into place, in order.
+///
+/// Use it for the outputs of one run, so that an unwritable last output does not leave the
+/// first ones behind as a half-done result.
+///
+/// # Errors
+/// As [`write_atomic`], naming the path that failed. When writing any temporary file fails,
+/// all of them are removed and no target is touched. A rename failing after others succeeded
+/// (rare: same directory, already created) leaves the earlier targets replaced.
+pub fn write_files_atomic<P: AsRef<Path>, B: AsRef<[u8]>>(files: &[(P, B)]) -> Result<(), Error> {
+    let staged = files
+        .iter()
+        .map(|(path, bytes)| stage(path.as_ref(), |w| w.write_all(bytes.as_ref())))
+        .collect::<Result<Vec<_>, _>>()?;
+    // On an error the remaining staged files are dropped, which removes their temporaries.
+    for file in staged {
+        file.commit()?;
+    }
+    Ok(())
+}
+
+/// A complete, synced temporary file waiting to be renamed over its target.
+struct Staged {
+    guard: TempGuard,
+    target: PathBuf,
+    dir: PathBuf,
+}
+
+fn write_error(path: &Path, error: io::Error) -> Error {
+    Error::Write {
         path: path.display().to_string(),
         error,
-    };
+    }
+}
+
+/// Writes the temporary file of `path` and syncs it.
+fn stage(
+    path: &Path,
+    write: impl FnOnce(&mut dyn Write) -> io::Result<()>,
+) -> Result<Staged, Error> {
+    let fail = |error: io::Error| write_error(path, error);
     let Some(name) = path.file_name() else {
         return Err(fail(io::Error::new(
             io::ErrorKind::InvalidInput,
@@ -66,14 +108,24 @@ pub fn write_atomic(
     let file = out.into_inner().map_err(|e| fail(e.into_error()))?;
     file.sync_all().map_err(fail)?;
     drop(file);
-    fs::rename(&guard.path, path).map_err(fail)?;
-    let mut guard = guard;
-    guard.armed = false;
-    #[cfg(unix)]
-    if let Ok(d) = File::open(dir) {
-        let _ = d.sync_all();
+    Ok(Staged {
+        guard,
+        target: path.to_path_buf(),
+        dir: dir.to_path_buf(),
+    })
+}
+
+impl Staged {
+    /// Renames the temporary file over the target and syncs the directory (best effort).
+    fn commit(mut self) -> Result<(), Error> {
+        fs::rename(&self.guard.path, &self.target).map_err(|e| write_error(&self.target, e))?;
+        self.guard.armed = false;
+        #[cfg(unix)]
+        if let Ok(d) = File::open(&self.dir) {
+            let _ = d.sync_all();
+        }
+        Ok(())
     }
-    Ok(())
 }
 
 /// Says what is wrong with the output directory `dir` when a file cannot be created in it
@@ -126,6 +178,20 @@ mod tests {
             .collect();
         names.sort();
         names
+    }
+
+    #[test]
+    fn several_files_are_all_written_or_none() {
+        let dir = temp_dir("all");
+        let (a, b) = (dir.join("a.txt"), dir.join("b.txt"));
+        write_files_atomic(&[(&a, "1"), (&b, "2")]).unwrap();
+        assert_eq!(entries(&dir), ["a.txt", "b.txt"]);
+        fs::remove_file(&b).unwrap();
+        let e = write_files_atomic(&[(a.clone(), "new"), (dir.join("no/c.txt"), "3")]).unwrap_err();
+        assert!(e.to_string().contains("does not exist"), "{e}");
+        assert_eq!(entries(&dir), ["a.txt"]);
+        assert_eq!(fs::read_to_string(&a).unwrap(), "1");
+        fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]

@@ -97,7 +97,10 @@ pub enum ReadErrorKind {
     },
     /// A line is longer than [`ReadOptions::max_line_bytes`](super::ReadOptions::max_line_bytes);
     /// the reader stops before holding it in memory.
-    #[error("line {line} is longer than {limit} bytes")]
+    #[error(
+        "the line is longer than {limit} bytes, the most a line may hold: this does not look \
+         like a point file"
+    )]
     LineTooLong {
         /// The 1-based line.
         line: usize,

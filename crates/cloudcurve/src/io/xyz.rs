@@ -424,13 +424,13 @@ mod tests {
         assert_eq!(
             e.to_string(),
             format!(
-                "big.xyz:1: line 1 is longer than {} bytes",
+                "big.xyz:1: the line is longer than {} bytes, the most a line may hold: this does not look like a point file",
                 super::super::MAX_LINE_BYTES
             )
         );
         let options = ReadOptions::default().with_max_line_bytes(10);
         let e = read_text(Cursor::new("1 2\n3 4\n5 66666666666\n"), "a.xyz", &options).unwrap_err();
-        assert_eq!(e.to_string(), "a.xyz:3: line 3 is longer than 10 bytes");
+        assert_eq!(e.to_string(), "a.xyz:3: the line is longer than 10 bytes, the most a line may hold: this does not look like a point file");
     }
 
     #[test]

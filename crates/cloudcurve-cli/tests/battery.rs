@@ -1,0 +1,732 @@
+//! The bad-input battery (issue 5): every case runs the `cloudcurve` binary as a user would
+//! and checks the answer. A refusal exits with status 2, prints one line on stderr that names
+//! the file, line or parameter and what is wrong, never a panic or backtrace, and leaves no
+//! output file (nor a temporary one). The cases that must succeed check that the curve is
+//! finite (and straight, for collinear points).
+//!
+//! `RELIABILITY.md` at the repository root lists every case with the message it prints.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use std::time::{Duration, Instant};
+
+/// A scratch directory removed when dropped.
+struct Dir(PathBuf);
+
+impl Dir {
+    fn new(name: &str) -> Dir {
+        let p =
+            std::env::temp_dir().join(format!("cloudcurve-battery-{name}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&p);
+        std::fs::create_dir_all(&p).unwrap();
+        Dir(p)
+    }
+    fn path(&self, f: &str) -> PathBuf {
+        self.0.join(f)
+    }
+    fn write(&self, f: &str, bytes: impl AsRef<[u8]>) -> PathBuf {
+        let p = self.path(f);
+        std::fs::write(&p, bytes).unwrap();
+        p
+    }
+    /// Names in the directory, sorted.
+    fn entries(&self) -> Vec<String> {
+        let mut names: Vec<String> = std::fs::read_dir(&self.0)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        names.sort();
+        names
+    }
+}
+
+impl Drop for Dir {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+fn cloudcurve(args: &[&str], cwd: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_cloudcurve"))
+        .args(args)
+        .current_dir(cwd)
+        .output()
+        .unwrap()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn sample_cloud() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/spiral.xyz")
+}
+
+/// Runs `args` in `d` and checks a clean refusal: status 2, exactly one stderr line of the
+/// form `cloudcurve: error: …` containing every string of `expect`, no panic or backtrace
+/// text, and no file in `d` besides those that were there before. Returns the message.
+fn refused(d: &Dir, args: &[&str], expect: &[&str]) -> String {
+    let before = d.entries();
+    let o = cloudcurve(args, &d.0);
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{args:?}: {e}");
+    let lines: Vec<&str> = e.lines().collect();
+    assert_eq!(lines.len(), 1, "{args:?}: not one line: {e}");
+    assert!(lines[0].starts_with("cloudcurve: error: "), "{e}");
+    for bad in ["panicked", "backtrace", "RUST_BACKTRACE"] {
+        assert!(!e.contains(bad), "{args:?}: {e}");
+    }
+    for want in expect {
+        assert!(e.contains(want), "{args:?}: {want:?} missing from {e}");
+    }
+    assert!(o.stdout.is_empty(), "{args:?}: stdout not empty");
+    assert_eq!(d.entries(), before, "{args:?}: an output file was left");
+    lines[0].to_owned()
+}
+
+/// Writes `text` to `name` in a fresh directory and checks that `reconstruct` refuses it
+/// with a message naming the file and containing `expect`.
+fn refused_input(case: &str, name: &str, bytes: impl AsRef<[u8]>, expect: &[&str]) -> String {
+    let d = Dir::new(case);
+    d.write(name, bytes);
+    let mut want = vec![name];
+    want.extend_from_slice(expect);
+    refused(&d, &["reconstruct", name, "-o", "out.json"], &want)
+}
+
+/// `reconstruct` of the sample cloud with one extra flag is refused naming `name`.
+fn refused_parameter(case: &str, flag: &str, expect: &[&str]) -> String {
+    let d = Dir::new(case);
+    let input = sample_cloud();
+    refused(
+        &d,
+        &[
+            "reconstruct",
+            input.to_str().unwrap(),
+            "-o",
+            "out.json",
+            "--svg",
+            "out.svg",
+            flag,
+        ],
+        expect,
+    )
+}
+
+/// Reconstructs `name` (written from `text`) and returns the result JSON; panics unless the
+/// run succeeds and every sample and control point is finite.
+fn succeeds(d: &Dir, name: &str, text: &str) -> serde_json::Value {
+    d.write(name, text);
+    let o = cloudcurve(&["reconstruct", name, "-o", "out.json", "-q"], &d.0);
+    assert!(o.status.success(), "{name}: {}", stderr(&o));
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.path("out.json")).unwrap()).unwrap();
+    let samples = v["samples"].as_array().unwrap();
+    assert!(samples.len() >= 2);
+    for p in samples
+        .iter()
+        .chain(v["curve"]["control_points"].as_array().unwrap())
+    {
+        for c in p.as_array().unwrap() {
+            assert!(c.as_f64().is_some_and(f64::is_finite), "{name}: {p}");
+        }
+    }
+    v
+}
+
+fn coords(p: &serde_json::Value) -> Vec<f64> {
+    p.as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c.as_f64().unwrap())
+        .collect()
+}
+
+/// A thick noisy sine arc, `n` points with a fixed pseudo-random thickness.
+fn sine_rows(n: usize, map: impl Fn(f64, f64) -> (f64, f64)) -> String {
+    let mut s = String::new();
+    let mut state = 0x9E37_79B9_7F4A_7C15u64;
+    for i in 0..n {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        let u = (state >> 11) as f64 / (1u64 << 53) as f64;
+        let t = 10.0 * i as f64 / n as f64;
+        let (x, y) = map(t, t.sin() + 0.3 * (u - 0.5));
+        s.push_str(&format!("{x:?} {y:?}\n"));
+    }
+    s
+}
+
+const TEXT_PLY_HEADER: &str =
+    "ply\nformat ascii 1.0\nelement vertex 5\nproperty float x\nproperty float y\nend_header\n";
+
+// ---- empty and tiny inputs --------------------------------------------------------------
+
+#[test]
+fn empty_file() {
+    refused_input("empty", "empty.xyz", "", &["no points"]);
+}
+
+#[test]
+fn header_only() {
+    refused_input("header", "header.csv", "x,y,z\n", &["no points"]);
+}
+
+#[test]
+fn one_point() {
+    refused_input("one", "one.xyz", "1 2\n", &["at least 3 points, got 1"]);
+}
+
+#[test]
+fn two_points() {
+    refused_input(
+        "two",
+        "two.xyz",
+        "1 2\n3 4\n",
+        &["at least 3 points, got 2"],
+    );
+}
+
+/// Three points pass the count check but cannot show an elongated neighbourhood (the
+/// thinning needs at least 12 neighbours), so the pipeline refuses them as not curve-like
+/// rather than fabricate a curve.
+#[test]
+fn three_points() {
+    refused_input(
+        "three",
+        "three.xyz",
+        "0 0\n1 1\n2 0\n",
+        &["not curve-like", "no elongated neighbourhood"],
+    );
+}
+
+#[test]
+fn all_points_identical() {
+    let text = "1.5 -2 3\n".repeat(50);
+    refused_input(
+        "identical",
+        "same.xyz",
+        text,
+        &["no extent", "all 50 points coincide"],
+    );
+}
+
+// ---- bad values and rows ----------------------------------------------------------------
+
+#[test]
+fn nan_value() {
+    refused_input(
+        "nan",
+        "nan.xyz",
+        "0 0\n1 NaN\n2 0\n",
+        &["nan.xyz:2:", "column 2", "non-finite", "NaN"],
+    );
+}
+
+#[test]
+fn positive_infinity() {
+    refused_input(
+        "inf",
+        "inf.xyz",
+        "0 0\n1 1\ninf 0\n",
+        &["inf.xyz:3:", "column 1", "non-finite"],
+    );
+}
+
+#[test]
+fn negative_infinity() {
+    refused_input(
+        "ninf",
+        "ninf.csv",
+        "0,0\n1,-inf\n",
+        &["ninf.csv:2:", "column 2", "\"-inf\""],
+    );
+}
+
+#[test]
+fn non_numeric_field() {
+    refused_input(
+        "word",
+        "word.xyz",
+        "0 0\n1 1\n2 abc\n",
+        &["word.xyz:3:", "column 2", "\"abc\" is not a number"],
+    );
+}
+
+#[test]
+fn rows_with_different_column_counts() {
+    refused_input(
+        "ragged",
+        "ragged.xyz",
+        "0 0 0\n1 1 1\n2 2\n",
+        &["ragged.xyz:3:", "like the first row (3), found 2"],
+    );
+}
+
+#[test]
+fn four_columns() {
+    refused_input(
+        "four",
+        "four.xyz",
+        "0 0 0 1\n1 1 1 1\n",
+        &[
+            "four.xyz:1:",
+            "expected 2, 3 or 6 numbers per row",
+            "found 4",
+        ],
+    );
+}
+
+#[test]
+fn five_columns() {
+    refused_input(
+        "five",
+        "five.txt",
+        "0 0 0 1 1\n",
+        &["five.txt:1:", "found 5"],
+    );
+}
+
+/// A 300 MB file that is one line of digits: refused after the 1 MiB line limit, so fast
+/// and in bounded memory (on Unix the run gets a 400 MB address-space limit, below what
+/// holding the line whole would need). The file is created once and read by both commands.
+#[test]
+fn single_300_mb_line() {
+    let d = Dir::new("hugeline");
+    {
+        let f = std::fs::File::create(d.path("line.xyz")).unwrap();
+        let mut w = std::io::BufWriter::with_capacity(1 << 20, f);
+        let chunk = vec![b'7'; 1 << 20];
+        for _ in 0..300 {
+            w.write_all(&chunk).unwrap();
+        }
+        w.flush().unwrap();
+    }
+    for cmd in ["reconstruct", "pipe"] {
+        let t = Instant::now();
+        let e = refused(
+            &d,
+            &[cmd, "line.xyz", "-o", "out.json"],
+            &["line.xyz:1:", "longer than 1048576 bytes"],
+        );
+        assert!(t.elapsed() < Duration::from_secs(10), "{cmd} too slow: {e}");
+    }
+    #[cfg(unix)]
+    {
+        let bin = env!("CARGO_BIN_EXE_cloudcurve");
+        let o = Command::new("sh")
+            .arg("-c")
+            .arg(format!(
+                "ulimit -v 400000 && exec '{bin}' reconstruct line.xyz -o out.json"
+            ))
+            .current_dir(&d.0)
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+        assert!(stderr(&o).contains("longer than"), "{}", stderr(&o));
+    }
+}
+
+#[test]
+fn not_text_binary_bytes() {
+    let bytes: Vec<u8> = (0..4096u32).map(|i| (i * 7919 % 251) as u8).collect();
+    refused_input(
+        "binary",
+        "scan.xyz",
+        bytes,
+        &["scan.xyz:1:", "not a text point file"],
+    );
+}
+
+#[test]
+fn invalid_utf8_text() {
+    refused_input(
+        "utf8",
+        "latin.xyz",
+        b"0 0\n1 1\n\xe9t\xe9 2\n",
+        &["latin.xyz:3:", "invalid UTF-8"],
+    );
+}
+
+// ---- PLY --------------------------------------------------------------------------------
+
+#[test]
+fn truncated_binary_ply() {
+    let mut b = b"ply\nformat binary_little_endian 1.0\nelement vertex 100\n\
+                  property float x\nproperty float y\nend_header\n"
+        .to_vec();
+    for i in 0..10 {
+        b.extend_from_slice(&(i as f32).to_le_bytes());
+        b.extend_from_slice(&(i as f32).sin().to_le_bytes());
+    }
+    b.extend_from_slice(&[1, 2, 3]); // half a float
+    refused_input(
+        "truncply",
+        "cut.ply",
+        b,
+        &[
+            "cut.ply:3:",
+            "declares 100 \"vertex\" rows",
+            "can hold at most 10",
+        ],
+    );
+}
+
+#[test]
+fn ply_with_fewer_rows_than_its_header() {
+    let text = format!("{TEXT_PLY_HEADER}0 0\n1 1\n2 0\n");
+    refused_input(
+        "shortply",
+        "short.ply",
+        text,
+        &["short.ply:9:", "ends after 3 of the 5 \"vertex\" rows"],
+    );
+}
+
+#[test]
+fn ply_with_more_rows_than_its_header() {
+    let text = format!("{TEXT_PLY_HEADER}0 0\n1 1\n2 0\n3 1\n4 0\n5 1\n");
+    refused_input(
+        "longply",
+        "long.ply",
+        text,
+        &["long.ply:12:", "header counts disagree with the body"],
+    );
+}
+
+#[test]
+fn ply_without_xyz() {
+    let text = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float u\nproperty float v\n\
+                end_header\n0 0\n1 1\n2 0\n";
+    refused_input("noxyz", "uv.ply", text, &["uv.ply:3:", "no \"x\" property"]);
+}
+
+#[test]
+fn ply_named_file_that_is_not_ply() {
+    refused_input(
+        "notply",
+        "fake.ply",
+        "0 0\n1 1\n",
+        &["fake.ply:1:", "not a PLY file"],
+    );
+}
+
+// ---- paths ------------------------------------------------------------------------------
+
+#[test]
+fn unknown_extension() {
+    refused_input(
+        "ext",
+        "cloud.obj",
+        "0 0\n1 1\n2 0\n",
+        &["unknown file extension \".obj\"", ".xyz, .txt"],
+    );
+}
+
+#[test]
+fn directory_as_input() {
+    let d = Dir::new("dirinput");
+    std::fs::create_dir(d.path("scan.xyz")).unwrap();
+    refused(
+        &d,
+        &["reconstruct", "scan.xyz", "-o", "out.json"],
+        &["scan.xyz: cannot open: it is a directory"],
+    );
+}
+
+#[test]
+fn missing_input_file() {
+    let d = Dir::new("missing");
+    refused(
+        &d,
+        &["reconstruct", "nope.xyz", "-o", "out.json"],
+        &["nope.xyz: cannot open", "No such file"],
+    );
+    refused(
+        &d,
+        &["pipe", "nope.ply", "-o", "out.json"],
+        &["nope.ply: cannot open"],
+    );
+}
+
+#[test]
+fn output_directory_missing() {
+    let d = Dir::new("nooutdir");
+    let input = sample_cloud();
+    refused(
+        &d,
+        &[
+            "reconstruct",
+            input.to_str().unwrap(),
+            "-o",
+            "nodir/out.json",
+        ],
+        &[
+            "cannot write nodir/out.json",
+            "output directory nodir does not exist",
+        ],
+    );
+}
+
+/// The parent of the output path is a regular file: nothing can be created under it.
+#[test]
+fn output_path_not_writable() {
+    let d = Dir::new("notwritable");
+    d.write("file.txt", "I am a file\n");
+    let input = sample_cloud();
+    let e = refused(
+        &d,
+        &[
+            "reconstruct",
+            input.to_str().unwrap(),
+            "-o",
+            "out.json",
+            "--svg",
+            "file.txt/fig.svg",
+        ],
+        &[
+            "cannot write file.txt/fig.svg",
+            "file.txt is not a directory",
+        ],
+    );
+    // The SVG is the second output: the JSON before it is not left behind either, since
+    // every output is renamed into place only when all of them are written.
+    assert!(!e.contains("out.json"), "{e}");
+    assert!(!d.path("out.json").exists());
+}
+
+// ---- hard but valid clouds ----------------------------------------------------------------
+
+#[test]
+fn coordinates_near_1e12_give_a_finite_curve() {
+    let d = Dir::new("big");
+    let v = succeeds(&d, "far.xyz", &sine_rows(1000, |x, y| (x + 1e12, y + 1e12)));
+    for p in v["samples"].as_array().unwrap() {
+        let c = coords(p);
+        assert!(
+            (c[0] - 1e12).abs() < 20.0 && (c[1] - 1e12).abs() < 3.0,
+            "{c:?}"
+        );
+    }
+}
+
+#[test]
+fn coordinates_near_1e_minus_12_give_a_finite_curve() {
+    let d = Dir::new("tiny");
+    let v = succeeds(
+        &d,
+        "tiny.xyz",
+        &sine_rows(1000, |x, y| (x * 1e-12, y * 1e-12)),
+    );
+    for p in v["samples"].as_array().unwrap() {
+        let c = coords(p);
+        assert!(c[0].abs() < 2e-11 && c[1].abs() < 3e-12, "{c:?}");
+    }
+    // The curve spans the cloud, not a point.
+    let s = v["samples"].as_array().unwrap();
+    let (a, b) = (coords(&s[0]), coords(s.last().unwrap()));
+    assert!((a[0] - b[0]).abs() > 5e-12, "{a:?} {b:?}");
+}
+
+#[test]
+fn collinear_points_give_a_straight_curve() {
+    let d = Dir::new("line");
+    let text: String = (0..500)
+        .map(|i| format!("{:?} {:?}\n", i as f64 * 0.01, 2.0 * i as f64 * 0.01))
+        .collect();
+    let v = succeeds(&d, "line.xyz", &text);
+    assert_eq!(v["closed"], false);
+    for p in v["samples"].as_array().unwrap() {
+        let c = coords(p);
+        assert!((c[1] - 2.0 * c[0]).abs() < 1e-9, "{c:?}");
+    }
+}
+
+#[test]
+fn two_disjoint_clusters_are_named_with_their_sizes() {
+    let mut text = sine_rows(1000, |x, y| (0.3 * x, y));
+    text.push_str(&sine_rows(600, |x, y| (0.3 * x + 20.0, y)));
+    refused_input(
+        "clusters",
+        "two.xyz",
+        text,
+        &["not curve-like", "2 separate parts (sizes 1000, 600)"],
+    );
+}
+
+#[test]
+fn uniform_noise_is_not_curve_like() {
+    let mut state = 12345u64;
+    let mut next = || {
+        state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let text: String = (0..2000)
+        .map(|_| format!("{:?} {:?}\n", 10.0 * next(), 10.0 * next()))
+        .collect();
+    refused_input(
+        "noise",
+        "noise.xyz",
+        text,
+        &["not curve-like", "noise or a filled region"],
+    );
+}
+
+// ---- parameters ---------------------------------------------------------------------------
+
+#[test]
+fn negative_h0() {
+    refused_parameter("h0", "--h0=-1", &["parameter h0 = -1 is invalid"]);
+}
+
+#[test]
+fn rho0_above_one() {
+    refused_parameter(
+        "rho0big",
+        "--rho0=1.5",
+        &["parameter rho0 = 1.5 is invalid", "between 0 and 1"],
+    );
+}
+
+#[test]
+fn rho0_zero() {
+    refused_parameter(
+        "rho0zero",
+        "--rho0=0",
+        &["parameter rho0 = 0 is invalid", "between 0 and 1"],
+    );
+}
+
+#[test]
+fn degree_zero() {
+    refused_parameter(
+        "degree",
+        "--degree=0",
+        &["parameter degree = 0 is invalid", "at least 1"],
+    );
+}
+
+#[test]
+fn more_control_points_than_points() {
+    refused_parameter(
+        "cps",
+        "--control-points=100000",
+        &[
+            "parameter control-points = 100000 is invalid",
+            "allows 3 to",
+        ],
+    );
+}
+
+#[test]
+fn one_sample() {
+    refused_parameter(
+        "samples",
+        "--samples=1",
+        &["parameter samples = 1 is invalid", "at least 2 samples"],
+    );
+}
+
+#[test]
+fn zero_passes() {
+    refused_parameter(
+        "passes",
+        "--passes=0",
+        &["parameter passes = 0 is invalid", "at least one pass"],
+    );
+}
+
+#[test]
+fn non_numeric_parameter_is_refused_by_the_parser() {
+    // clap's own message is several lines; it still exits 2 and writes nothing.
+    let d = Dir::new("clapbad");
+    let input = sample_cloud();
+    let o = cloudcurve(
+        &[
+            "reconstruct",
+            input.to_str().unwrap(),
+            "-o",
+            "out.json",
+            "--h0",
+            "abc",
+        ],
+        &d.0,
+    );
+    assert_eq!(o.status.code(), Some(2));
+    let e = stderr(&o);
+    assert!(
+        e.contains("--h0") && e.contains("abc") && !e.contains("panicked"),
+        "{e}"
+    );
+    assert!(d.entries().is_empty());
+}
+
+// ---- resource guard ------------------------------------------------------------------------
+
+#[test]
+fn max_points_limit_names_the_limit_and_the_flag() {
+    let d = Dir::new("maxpoints");
+    let input = sample_cloud();
+    let input = input.to_str().unwrap();
+    refused(
+        &d,
+        &[
+            "reconstruct",
+            input,
+            "-o",
+            "out.json",
+            "--max-points",
+            "999",
+        ],
+        &["spiral.xyz:1000:", "more than 999 points", "--max-points"],
+    );
+    // Exactly at the limit is accepted.
+    let o = cloudcurve(
+        &[
+            "reconstruct",
+            input,
+            "-o",
+            "out.json",
+            "--max-points",
+            "1000",
+            "-q",
+        ],
+        &d.0,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    std::fs::remove_file(d.path("out.json")).unwrap();
+    // `pipe` has the same guard, also for PLY headers.
+    d.write(
+        "p.ply",
+        "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n\
+         property float z\nend_header\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n",
+    );
+    refused(
+        &d,
+        &["pipe", "p.ply", "-o", "out.json", "--max-points", "3"],
+        &["p.ply:3:", "more than 3 points", "--max-points"],
+    );
+}
+
+// ---- pipe ------------------------------------------------------------------------------------
+
+#[test]
+fn pipe_refuses_bad_input_the_same_way() {
+    let d = Dir::new("pipebad");
+    d.write("empty.xyz", "");
+    refused(
+        &d,
+        &["pipe", "empty.xyz", "-o", "out.json", "--mesh", "m.stl"],
+        &["empty.xyz: no points"],
+    );
+    d.write("few.xyz", "0 0 0\n1 0 0\n");
+    refused(
+        &d,
+        &["pipe", "few.xyz", "-o", "out.json", "--mesh", "m.stl"],
+        &["few.xyz: "],
+    );
+}
