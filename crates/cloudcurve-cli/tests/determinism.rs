@@ -1,0 +1,100 @@
+//! The same input and seed give byte-identical output files whatever the number of worker
+//! threads (issue 5, item 4): `RAYON_NUM_THREADS=1` against `=2`, for the JSON and the SVG.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+/// A scratch directory removed when dropped.
+struct Dir(PathBuf);
+
+impl Dir {
+    fn new(name: &str) -> Dir {
+        let p = std::env::temp_dir().join(format!(
+            "cloudcurve-determinism-{name}-{}",
+            std::process::id()
+        ));
+        let _ = std::fs::remove_dir_all(&p);
+        std::fs::create_dir_all(&p).unwrap();
+        Dir(p)
+    }
+    fn read(&self, f: &str) -> Vec<u8> {
+        std::fs::read(self.0.join(f)).unwrap()
+    }
+}
+
+impl Drop for Dir {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+/// Runs `cloudcurve args` in `cwd` with `RAYON_NUM_THREADS=threads`; panics unless it succeeds.
+fn run(args: &[&str], cwd: &Path, threads: &str) {
+    let o = Command::new(env!("CARGO_BIN_EXE_cloudcurve"))
+        .args(args)
+        .env("RAYON_NUM_THREADS", threads)
+        .current_dir(cwd)
+        .output()
+        .unwrap();
+    assert!(
+        o.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+}
+
+/// Reconstructs `input` with one and with two threads and compares the outputs byte for byte.
+fn same_bytes_with_one_and_two_threads(d: &Dir, input: &str) {
+    for threads in ["1", "2"] {
+        let (json, svg) = (format!("t{threads}.json"), format!("t{threads}.svg"));
+        run(
+            &[
+                "reconstruct",
+                input,
+                "-o",
+                &json,
+                "--svg",
+                &svg,
+                "--seed",
+                "7",
+                "-q",
+            ],
+            &d.0,
+            threads,
+        );
+    }
+    let (a, b) = (d.read("t1.json"), d.read("t2.json"));
+    assert!(!a.is_empty());
+    assert!(a == b, "{input}: JSON differs between 1 and 2 threads");
+    assert!(
+        d.read("t1.svg") == d.read("t2.svg"),
+        "{input}: SVG differs between 1 and 2 threads"
+    );
+}
+
+#[test]
+fn spiral_sample_is_byte_identical_on_one_and_two_threads() {
+    let d = Dir::new("spiral");
+    let input = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/spiral.xyz");
+    same_bytes_with_one_and_two_threads(&d, input.to_str().unwrap());
+}
+
+#[test]
+fn generated_helix_is_byte_identical_on_one_and_two_threads() {
+    let d = Dir::new("helix");
+    run(
+        &[
+            "generate",
+            "helix",
+            "-n",
+            "3000",
+            "--seed",
+            "5",
+            "-o",
+            "helix.xyz",
+        ],
+        &d.0,
+        "2",
+    );
+    same_bytes_with_one_and_two_threads(&d, "helix.xyz");
+}
