@@ -1,5 +1,6 @@
 //! Public-API tests of the whole pipeline: one test binary, a module per concern.
 
+mod fuzz_lite;
 mod invariance;
 mod quality;
 mod refusals;
