@@ -82,6 +82,9 @@ fn refused(d: &Dir, args: &[&str], expect: &[&str]) -> String {
     }
     assert!(o.stdout.is_empty(), "{args:?}: stdout not empty");
     assert_eq!(d.entries(), before, "{args:?}: an output file was left");
+    // Shown with `--nocapture`; RELIABILITY.md quotes these lines.
+    let case = std::thread::current().name().unwrap_or("?").to_owned();
+    eprintln!("battery case {case}: {}", lines[0]);
     lines[0].to_owned()
 }
 
