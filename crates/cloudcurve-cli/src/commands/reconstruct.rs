@@ -1,6 +1,6 @@
 //! `cloudcurve reconstruct`.
 
-use super::write_file;
+use super::{about_input, write_files};
 use crate::args::ReconstructArgs;
 use crate::resolve::reconstruct_params;
 use anyhow::{bail, Result};
@@ -11,16 +11,21 @@ use std::path::PathBuf;
 /// Runs the command.
 pub fn run(a: &ReconstructArgs) -> Result<()> {
     let params = reconstruct_params(a)?;
-    let table = io::read_points(&a.input)?;
+    let options = io::ReadOptions::default().with_max_points(a.max_points);
+    let table = io::read_points_with(&a.input, &options)?;
     let bars = crate::progress::Bars::new(a.quiet);
     match table.dimension {
         2 => {
             let pts = table.points::<2>();
-            finish(a, &pts, reconstruct_with(&pts, &params, &bars)?)
+            let rec = reconstruct_with(&pts, &params, &bars)
+                .map_err(|e| about_input(e, &table.source_name))?;
+            finish(a, &pts, rec)
         }
         3 => {
             let pts = table.points::<3>();
-            finish(a, &pts, reconstruct_with(&pts, &params, &bars)?)
+            let rec = reconstruct_with(&pts, &params, &bars)
+                .map_err(|e| about_input(e, &table.source_name))?;
+            finish(a, &pts, rec)
         }
         d => bail!(
             "{}: {d}-dimensional points are not supported",
@@ -65,9 +70,7 @@ fn finish<const D: usize>(
         io::write_samples_csv(&mut b, &rec.samples, None)?;
         outputs.push((path.clone(), b));
     }
-    for (path, bytes) in &outputs {
-        write_file(path, bytes)?;
-    }
+    write_files(&outputs)?;
     if !a.quiet {
         let last = rec.thinning.passes.last();
         eprintln!(
