@@ -41,10 +41,9 @@ fn finish<const D: usize>(
 ) -> Result<()> {
     // Render every output in memory first, so that a failure leaves no output at all.
     let mut outputs: Vec<(PathBuf, Vec<u8>)> = Vec::new();
-    let json = result_json::to_json(&rec, a.timings);
-    let mut text = serde_json::to_string_pretty(&json)?;
-    text.push('\n');
-    outputs.push((a.output.clone(), text.into_bytes()));
+    let mut json = Vec::new();
+    result_json::write_json(&rec, a.timings, &mut json)?;
+    outputs.push((a.output.clone(), json));
     if let Some(path) = &a.svg {
         let svg = rec.figure_svg(input, &a.input.display().to_string());
         outputs.push((path.clone(), svg.into_bytes()));

@@ -1,22 +1,61 @@
 //! The `cloudcurve-result` JSON document (DESIGN §3).
 
-use crate::point::Point;
+use crate::point::{Point, Real};
 use crate::reconstruct::Reconstruction;
+use serde::ser::{SerializeSeq, Serializer};
+use serde::Serialize;
 use serde_json::{json, Value};
 
 /// Version of the result format.
 pub const RESULT_VERSION: u32 = 1;
 
-fn points<const D: usize>(p: &[Point<D>]) -> Value {
-    Value::Array(p.iter().map(|q| json!(q.to_vec())).collect())
+/// A list of points serialised as arrays of numbers, straight from the slice.
+struct Points<'a, const D: usize>(&'a [Point<D>]);
+
+impl<const D: usize> Serialize for Points<'_, D> {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let mut seq = s.serialize_seq(Some(self.0.len()))?;
+        for p in self.0 {
+            seq.serialize_element(&p[..])?;
+        }
+        seq.end()
+    }
 }
 
-/// The result of [`crate::reconstruct::reconstruct`] as a `cloudcurve-result` JSON object.
-///
-/// Keys appear in a fixed order and numbers print as the shortest round-tripping decimal, so
-/// the same input and seed give the same bytes. Wall times are included only when `timings`
-/// is set (they differ between runs).
-pub fn to_json<const D: usize>(rec: &Reconstruction<D>, timings: bool) -> Value {
+#[derive(Serialize)]
+struct Curve<'a, const D: usize> {
+    #[serde(rename = "type")]
+    kind: &'static str,
+    degree: usize,
+    periodic: bool,
+    domain: [Real; 2],
+    knots: &'a [Real],
+    control_points: Points<'a, D>,
+}
+
+/// The document, borrowing the large arrays from the reconstruction: serialising it writes
+/// the points without building a tree of JSON values first (10⁶ thin points would otherwise
+/// cost a few hundred bytes each).
+#[derive(Serialize)]
+struct Document<'a, const D: usize> {
+    format: &'static str,
+    version: u32,
+    dimension: usize,
+    input_points: usize,
+    closed: bool,
+    curve: Curve<'a, D>,
+    samples: Points<'a, D>,
+    ordered_points: Points<'a, D>,
+    ordered_indices: &'a [u32],
+    fit_points: Points<'a, D>,
+    thin_points: Points<'a, D>,
+    parameters: Value,
+    diagnostics: Value,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    timings_ms: Option<Value>,
+}
+
+fn document<const D: usize>(rec: &Reconstruction<D>, timings: bool) -> Document<'_, D> {
     let curve = rec.curve();
     let (u0, u1) = curve.domain();
     let passes: Vec<Value> = rec
@@ -25,27 +64,27 @@ pub fn to_json<const D: usize>(rec: &Reconstruction<D>, timings: bool) -> Value 
         .iter()
         .map(|p| serde_json::to_value(p).unwrap_or(Value::Null))
         .collect();
-    let mut v = json!({
-        "format": "cloudcurve-result",
-        "version": RESULT_VERSION,
-        "dimension": D,
-        "input_points": rec.input_points,
-        "closed": rec.closed,
-        "curve": {
-            "type": "bspline",
-            "degree": curve.degree(),
-            "periodic": curve.is_closed(),
-            "domain": [u0, u1],
-            "knots": curve.knots(),
-            "control_points": points(curve.control_points()),
+    Document {
+        format: "cloudcurve-result",
+        version: RESULT_VERSION,
+        dimension: D,
+        input_points: rec.input_points,
+        closed: rec.closed,
+        curve: Curve {
+            kind: "bspline",
+            degree: curve.degree(),
+            periodic: curve.is_closed(),
+            domain: [u0, u1],
+            knots: curve.knots(),
+            control_points: Points(curve.control_points()),
         },
-        "samples": points(&rec.samples),
-        "ordered_points": points(&rec.ordering.points),
-        "ordered_indices": rec.ordering.indices,
-        "fit_points": points(&rec.ordering.fit_points),
-        "thin_points": points(&rec.thinning.points),
-        "parameters": serde_json::to_value(&rec.params).unwrap_or(Value::Null),
-        "diagnostics": {
+        samples: Points(&rec.samples),
+        ordered_points: Points(&rec.ordering.points),
+        ordered_indices: &rec.ordering.indices,
+        fit_points: Points(&rec.ordering.fit_points),
+        thin_points: Points(&rec.thinning.points),
+        parameters: serde_json::to_value(&rec.params).unwrap_or(Value::Null),
+        diagnostics: json!({
             "passes": passes,
             "spacing": rec.thinning.spacing,
             "half_thickness_estimate": rec.thinning.half_thickness,
@@ -62,10 +101,62 @@ pub fn to_json<const D: usize>(rec: &Reconstruction<D>, timings: bool) -> Value 
                 "mean_error": rec.fit.mean_error,
                 "tolerance_met": rec.fit.tolerance_met,
             },
-        },
-    });
-    if timings {
-        v["timings_ms"] = serde_json::to_value(rec.timings).unwrap_or(Value::Null);
+        }),
+        timings_ms: timings.then(|| serde_json::to_value(rec.timings).unwrap_or(Value::Null)),
     }
-    v
+}
+
+/// The result of [`crate::reconstruct::reconstruct`] as a `cloudcurve-result` JSON object.
+///
+/// Keys appear in a fixed order and numbers print as the shortest round-tripping decimal, so
+/// the same input and seed give the same bytes. Wall times are included only when `timings`
+/// is set (they differ between runs).
+pub fn to_json<const D: usize>(rec: &Reconstruction<D>, timings: bool) -> Value {
+    serde_json::to_value(document(rec, timings)).unwrap_or(Value::Null)
+}
+
+/// Writes the same document as [`to_json`], pretty-printed with a trailing newline, without
+/// building it as a JSON value first (the same bytes as `to_string_pretty(&to_json(..))`).
+///
+/// # Errors
+/// When `w` fails.
+pub fn write_json<const D: usize>(
+    rec: &Reconstruction<D>,
+    timings: bool,
+    w: &mut dyn std::io::Write,
+) -> std::io::Result<()> {
+    serde_json::to_writer_pretty(&mut *w, &document(rec, timings))?;
+    w.write_all(b"\n")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::generate::{curve2, GenerateParams, Shape2};
+    use crate::reconstruct::{reconstruct, ReconstructParams};
+
+    #[test]
+    fn streamed_and_tree_json_are_the_same_bytes() {
+        let s = curve2(
+            Shape2::Ellipse,
+            &GenerateParams {
+                points: 800,
+                seed: 3,
+                ..GenerateParams::default()
+            },
+        )
+        .unwrap();
+        let rec = reconstruct(&s.points, &ReconstructParams::default()).unwrap();
+        for timings in [false, true] {
+            let mut streamed = Vec::new();
+            write_json(&rec, timings, &mut streamed).unwrap();
+            let mut tree = serde_json::to_string_pretty(&to_json(&rec, timings)).unwrap();
+            tree.push('\n');
+            assert_eq!(String::from_utf8(streamed).unwrap(), tree);
+        }
+        let v = to_json(&rec, false);
+        assert_eq!(v["format"], "cloudcurve-result");
+        assert!(v.get("timings_ms").is_none());
+        assert_eq!(v["thin_points"].as_array().unwrap().len(), 800);
+    }
 }
