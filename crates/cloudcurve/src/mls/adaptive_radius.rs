@@ -45,6 +45,33 @@ pub fn correlation_from_eigenvalues(l1: Real, l2: Real) -> Real {
     }
 }
 
+impl RadiusSearch {
+    /// The stopping rule of Algorithm 2 at radius `h`: done once the set is elongated enough
+    /// (or `H` is fixed), capped at `h_max` or `max_neighbours`, else `None` (grow on).
+    fn decide<const D: usize>(&self, moments: &Moments<D>, h: Real) -> Option<RadiusOutcome> {
+        let rho = if moments.n >= 2 {
+            moments.correlation()
+        } else {
+            0.0
+        };
+        if !self.adaptive || (moments.n >= self.min_neighbours && rho >= self.rho0) {
+            return Some(RadiusOutcome {
+                h,
+                rho,
+                capped: false,
+            });
+        }
+        if h >= self.h_max || moments.n >= self.max_neighbours {
+            return Some(RadiusOutcome {
+                h,
+                rho,
+                capped: true,
+            });
+        }
+        None
+    }
+}
+
 /// Running unweighted moments of the collected set, relative to `P*`.
 struct Moments<const D: usize> {
     n: usize,
@@ -121,25 +148,8 @@ pub fn collect_adaptive<const D: usize>(
         for &(j, _) in &collector.members[first_new..] {
             moments.add(&sub(&points[j as usize], star));
         }
-        let rho = if moments.n >= 2 {
-            moments.correlation()
-        } else {
-            0.0
-        };
-        let enough = moments.n >= search.min_neighbours && rho >= search.rho0;
-        if !search.adaptive || enough {
-            return RadiusOutcome {
-                h,
-                rho,
-                capped: false,
-            };
-        }
-        if h >= search.h_max || moments.n >= search.max_neighbours {
-            return RadiusOutcome {
-                h,
-                rho,
-                capped: true,
-            };
+        if let Some(outcome) = search.decide(&moments, h) {
+            return outcome;
         }
         h = (h + search.eps_h).min(search.h_max);
     }
@@ -168,24 +178,8 @@ pub fn ball_radius_from_sorted<const D: usize>(
             moments.add(&sub(&points[sorted[k].0], star));
             k += 1;
         }
-        let rho = if moments.n >= 2 {
-            moments.correlation()
-        } else {
-            0.0
-        };
-        if !search.adaptive || (moments.n >= search.min_neighbours && rho >= search.rho0) {
-            return RadiusOutcome {
-                h,
-                rho,
-                capped: false,
-            };
-        }
-        if h >= search.h_max || moments.n >= search.max_neighbours {
-            return RadiusOutcome {
-                h,
-                rho,
-                capped: true,
-            };
+        if let Some(outcome) = search.decide(&moments, h) {
+            return outcome;
         }
         h = (h + search.eps_h).min(search.h_max);
     }
