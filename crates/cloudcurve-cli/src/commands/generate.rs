@@ -51,6 +51,31 @@ fn is_ply(path: &Path) -> bool {
         .is_some_and(|e| e.eq_ignore_ascii_case("ply"))
 }
 
+/// Points as ASCII PLY (for a `.ply` path) or as XYZ text.
+fn encode_points<const D: usize>(path: &Path, pts: &[[f64; D]], comment: &str) -> Result<Vec<u8>> {
+    let mut b = Vec::new();
+    if is_ply(path) {
+        io::write_points_ply(&mut b, pts, comment)?;
+    } else {
+        io::write_points_xyz(&mut b, pts)?;
+    }
+    Ok(b)
+}
+
+/// Writes the cloud and, when `--truth` is given, the true centre curve, all or nothing.
+fn write_with_truth<const D: usize>(
+    a: &GenerateArgs,
+    cloud: Vec<u8>,
+    centre: &[[f64; D]],
+    comment: &str,
+) -> Result<()> {
+    let mut outputs = vec![(a.output.clone(), cloud)];
+    if let Some(p) = &a.truth {
+        outputs.push((p.clone(), encode_points(p, centre, comment)?));
+    }
+    write_files(&outputs)
+}
+
 fn write<const D: usize>(a: &GenerateArgs, s: &Synthetic<D>) -> Result<()> {
     let comment = format!(
         "cloudcurve generate {} n={} seed={} mean half-thickness={}",
@@ -59,23 +84,8 @@ fn write<const D: usize>(a: &GenerateArgs, s: &Synthetic<D>) -> Result<()> {
         a.seed,
         s.mean_half_thickness
     );
-    let encode = |path: &Path, pts: &[[f64; D]]| -> Result<Vec<u8>> {
-        let mut b = Vec::new();
-        if is_ply(path) {
-            io::write_points_ply(&mut b, pts, &comment)?;
-        } else {
-            io::write_points_xyz(&mut b, pts)?;
-        }
-        Ok(b)
-    };
-    let cloud = encode(&a.output, &s.points)?;
-    let truth = match &a.truth {
-        Some(p) => Some((p, encode(p, &s.centre)?)),
-        None => None,
-    };
-    let mut outputs = vec![(a.output.clone(), cloud)];
-    outputs.extend(truth.map(|(p, b)| (p.clone(), b)));
-    write_files(&outputs)?;
+    let cloud = encode_points(&a.output, &s.points, &comment)?;
+    write_with_truth(a, cloud, &s.centre, &comment)?;
     eprintln!(
         "cloudcurve: wrote {} points of {} ({}, mean half-thickness {:.4}) to {}",
         s.points.len(),
@@ -124,21 +134,7 @@ fn write_pipe(a: &GenerateArgs, s: &Synthetic<3>) -> Result<()> {
         a.random_normal_signs
     );
     let cloud = encode_oriented(&a.output, s, &comment)?;
-    let truth = match &a.truth {
-        Some(p) => {
-            let mut b = Vec::new();
-            if is_ply(p) {
-                io::write_points_ply(&mut b, &s.centre, &comment)?;
-            } else {
-                io::write_points_xyz(&mut b, &s.centre)?;
-            }
-            Some((p, b))
-        }
-        None => None,
-    };
-    let mut outputs = vec![(a.output.clone(), cloud)];
-    outputs.extend(truth.map(|(p, b)| (p.clone(), b)));
-    write_files(&outputs)?;
+    write_with_truth(a, cloud, &s.centre, &comment)?;
     eprintln!(
         "cloudcurve: wrote {} points with normals of {} ({}, radius {:.4}) to {}",
         s.points.len(),
