@@ -78,6 +78,27 @@ pub struct ReconstructArgs {
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
 
+    /// Reconstruct only the K-th largest part of a cloud that falls apart into separate parts
+    /// (0 = the largest); without it such a cloud is refused with the parts' sizes.
+    #[arg(long, value_name = "K", help_heading = "Ordering and fit")]
+    pub component: Option<usize>,
+
+    /// Keep every point: skip the density test that sets scattered outliers aside before
+    /// thinning (points cut off from the cloud at --outlier-factor × the median k-th neighbour
+    /// distance, or much sparser than their neighbours).
+    #[arg(long, help_heading = "Outliers")]
+    pub keep_outliers: bool,
+    /// Neighbour k of the outlier density test.
+    #[arg(long, default_value_t = 8, help_heading = "Outliers")]
+    pub outlier_k: usize,
+    /// A point is an outlier when its k-th neighbour distance exceeds this multiple of the median.
+    #[arg(long, default_value_t = 4.0, help_heading = "Outliers")]
+    pub outlier_factor: f64,
+    /// A point is also an outlier when its k-th neighbour distance exceeds this multiple of its
+    /// neighbours' median.
+    #[arg(long, default_value_t = 4.0, help_heading = "Outliers")]
+    pub outlier_local_factor: f64,
+
     /// Initial MLS radius H₀ [default: 0.4 × radius of a pilot run of Algorithm 2].
     #[arg(long, help_heading = "Thinning")]
     pub h0: Option<f64>,
@@ -165,6 +186,10 @@ pub struct GenerateArgs {
     /// Mean half-thickness (tube radius in 3D) [default: the shape's].
     #[arg(long)]
     pub half_thickness: Option<f64>,
+    /// Add this fraction of the points again as outliers, uniform over the bounding box
+    /// (e.g. 0.02); the true centre curve is unchanged.
+    #[arg(long, default_value_t = 0.0)]
+    pub outliers: f64,
     /// Output cloud: .xyz/.txt/.csv or .ply.
     #[arg(short, long)]
     pub output: PathBuf,

@@ -4,6 +4,7 @@
 use crate::args::ReconstructArgs;
 use anyhow::{anyhow, Result};
 use cloudcurve::mls::ThinParams;
+use cloudcurve::outliers::OutlierParams;
 use cloudcurve::reconstruct::ReconstructParams;
 
 /// Builds the pipeline parameters from the `reconstruct` flags.
@@ -37,5 +38,12 @@ pub fn reconstruct_params(a: &ReconstructArgs) -> Result<ReconstructParams> {
             None
         },
         samples: a.samples,
+        component: a.component,
+        outliers: OutlierParams {
+            enabled: !a.keep_outliers,
+            k: a.outlier_k,
+            factor: a.outlier_factor,
+            local_factor: a.outlier_local_factor,
+        },
     })
 }

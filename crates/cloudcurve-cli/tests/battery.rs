@@ -560,6 +560,100 @@ fn two_disjoint_clusters_are_named_with_their_sizes() {
 }
 
 #[test]
+fn each_part_of_two_clusters_is_reconstructed_with_component() {
+    let d = Dir::new("clusters-component");
+    let mut text = sine_rows(1000, |x, y| (x, y));
+    text.push_str(&sine_rows(600, |x, y| (x + 20.0, y)));
+    d.write("two.xyz", &text);
+    for (k, lo, hi) in [("0", -1.0, 11.0), ("1", 19.0, 31.0)] {
+        let out = format!("part{k}.json");
+        let o = cloudcurve(
+            &["reconstruct", "two.xyz", "-o", &out, "-q", "--component", k],
+            &d.0,
+        );
+        assert!(o.status.success(), "--component {k}: {}", stderr(&o));
+        let v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(d.path(&out)).unwrap()).unwrap();
+        assert_eq!(v["parameters"]["component"], k.parse::<u64>().unwrap());
+        for p in v["samples"].as_array().unwrap() {
+            let x = coords(p)[0];
+            assert!(x > lo && x < hi, "--component {k}: sample at x = {x}");
+        }
+    }
+    let msg = refused(
+        &d,
+        &[
+            "reconstruct",
+            "two.xyz",
+            "-o",
+            "part2.json",
+            "--component",
+            "2",
+        ],
+        &[
+            "component",
+            "2 part(s)",
+            "sizes 1000, 600",
+            "0 is the largest",
+        ],
+    );
+    assert!(!d.path("part2.json").exists(), "{msg}");
+}
+
+#[test]
+fn scattered_outliers_are_set_aside_and_counted() {
+    let d = Dir::new("outliers");
+    let mut text = sine_rows(2000, |x, y| (x, y));
+    // 40 points (2%) on a coarse lattice over the bounding box, away from the band.
+    for i in 0..40 {
+        let x = 10.0 * ((i * 7) % 40) as f64 / 40.0;
+        let y = if i % 2 == 0 { 2.5 } else { -2.5 };
+        text.push_str(&format!("{x:?} {y:?}\n"));
+    }
+    let v = succeeds(&d, "noisy.xyz", &text);
+    let o = &v["diagnostics"]["outliers"];
+    assert_eq!(o["applied"], true);
+    assert_eq!(o["rejected"], 40, "{o}");
+    let idx: Vec<u64> = o["rejected_indices"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_u64().unwrap())
+        .collect();
+    assert_eq!(idx, (2000..2040).collect::<Vec<u64>>());
+    for p in v["samples"].as_array().unwrap() {
+        assert!(coords(p)[1].abs() < 1.5, "{p}");
+    }
+    // --keep-outliers turns the step off.
+    let o = cloudcurve(
+        &[
+            "reconstruct",
+            "noisy.xyz",
+            "-o",
+            "kept.json",
+            "-q",
+            "--keep-outliers",
+        ],
+        &d.0,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.path("kept.json")).unwrap()).unwrap();
+    assert_eq!(v["diagnostics"]["outliers"]["applied"], false);
+    assert_eq!(v["diagnostics"]["outliers"]["rejected"], 0);
+}
+
+#[test]
+fn bad_outlier_parameters_are_named() {
+    refused_parameter(
+        "outlier-factor",
+        "--outlier-factor=0.5",
+        &["outlier-factor", "greater than 1"],
+    );
+    refused_parameter("outlier-k", "--outlier-k=0", &["outlier-k"]);
+}
+
+#[test]
 fn uniform_noise_is_not_curve_like() {
     let mut state = 12345u64;
     let mut next = || {

@@ -5,6 +5,7 @@
 //! cargo run --release -p cloudcurve --example quality_table            # 1000 and 10000 points
 //! cargo run --release -p cloudcurve --example quality_table -- 100000  # other sizes
 //! SEED=3 cargo run --release -p cloudcurve --example quality_table      # another seed
+//! OUTLIERS=0.02 cargo run --release -p cloudcurve --example quality_table # 2% uniform outliers
 //! ```
 
 use cloudcurve::generate::{curve2, tube3, GenerateParams, Shape2, Shape3, Synthetic, Thickness};
@@ -14,12 +15,48 @@ use std::time::Instant;
 
 fn row<const D: usize>(
     syn: &Synthetic<D>,
+    seed: u64,
     n: usize,
     thick: &str,
     crossings: impl Fn(&[[f64; D]], bool) -> String,
 ) {
+    let r = syn.mean_half_thickness;
+    let truth = supported_span(&syn.centre, syn.closed, &syn.points);
+    let mut noisy = syn.clone();
+    let fraction: f64 = std::env::var("OUTLIERS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(0.0);
+    // The same outliers as `cloudcurve generate --seed S --outliers F`.
+    noisy.add_outliers(fraction, seed).unwrap();
+    if let Ok(dir) = std::env::var("DUMP") {
+        let path = format!(
+            "{dir}/{}-{n}-{}.xyz",
+            syn.name,
+            thick.replace([' ', '×'], "")
+        );
+        let mut b = Vec::new();
+        cloudcurve::io::write_points_xyz(&mut b, &noisy.points).unwrap();
+        std::fs::write(path, b).unwrap();
+    }
     let t = Instant::now();
-    let rec = match reconstruct(&syn.points, &ReconstructParams::default()) {
+    let mut params = ReconstructParams::default();
+    if let Some(f) = std::env::var("OUTLIER_FACTOR")
+        .ok()
+        .and_then(|s| s.parse().ok())
+    {
+        params.outliers.factor = f;
+    }
+    if std::env::var_os("KEEP_OUTLIERS").is_some() {
+        params.outliers.enabled = false;
+    }
+    if let Some(f) = std::env::var("LOCAL_FACTOR")
+        .ok()
+        .and_then(|s| s.parse().ok())
+    {
+        params.outliers.local_factor = f;
+    }
+    let rec = match reconstruct(&noisy.points, &params) {
         Ok(r) => r,
         Err(e) => {
             println!("| {} | {n} | {thick} | error: {e} |", syn.name);
@@ -27,8 +64,16 @@ fn row<const D: usize>(
         }
     };
     let secs = t.elapsed().as_secs_f64();
-    let r = syn.mean_half_thickness;
-    let truth = supported_span(&syn.centre, syn.closed, &syn.points);
+    if let Ok(dir) = std::env::var("DUMP") {
+        let path = format!(
+            "{dir}/{}-{n}-{}.json",
+            syn.name,
+            thick.replace([' ', '×'], "")
+        );
+        let mut b = Vec::new();
+        cloudcurve::io::result_json::write_json(&rec, false, &mut b).unwrap();
+        std::fs::write(path, b).unwrap();
+    }
     let c = compare_polylines(&rec.samples, rec.closed, truth, syn.closed, r);
     println!(
         "| {} | {} | {} | {} | {:.3} | {:.3} | {:.4} | {} | {} | {} | {} | {:.2} |",
@@ -80,13 +125,13 @@ fn main() {
             };
             for shape in Shape2::ALL {
                 let syn = curve2(shape, &p).unwrap();
-                row(&syn, n, thick, |s, c| {
+                row(&syn, seed, n, thick, |s, c| {
                     self_intersections_2d(s, c).to_string()
                 });
             }
             for shape in Shape3::ALL {
                 let syn = tube3(shape, &p).unwrap();
-                row(&syn, n, thick, |_, _| "n/a".into());
+                row(&syn, seed, n, thick, |_, _| "n/a".into());
             }
         }
     }

@@ -61,6 +61,7 @@ pub mod metrics;
 pub mod mls;
 pub mod neighbours;
 pub mod ordering;
+pub mod outliers;
 pub mod pipe;
 #[cfg(feature = "plot")]
 pub mod plot;

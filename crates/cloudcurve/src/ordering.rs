@@ -78,9 +78,82 @@ struct Walker<'a, const D: usize> {
     cos_turn: Real,
     consumed: Vec<u32>,
     ball: Vec<usize>,
+    /// Candidates of a step, best first.
+    cands: Vec<(Real, usize)>,
+    /// Points a step consumed ahead of its centre, with how far ahead.
+    ahead: Vec<(Real, usize)>,
+    /// Fewest other thin points within `h/2` of a start point (see [`MIN_SUPPORT_SHARE`]).
+    min_support: usize,
+    /// Support of each thin point, computed when first needed (`u32::MAX` = not yet).
+    support_cache: Vec<std::cell::Cell<u32>>,
 }
 
+/// The *support* of a thin point is the number of other thin points within `h/2`. Seen from a
+/// walk at point `c`, a point with less than this share of the support of `c` is a
+/// *straggler*: a stray input point the thinning could not move onto the curve. The walk steps
+/// to a straggler only when nothing else lies ahead, never takes one as the end of a walk and
+/// undoes trailing steps onto them, so a stray point beyond an open end or beside a closed
+/// curve's seam cannot drag the curve out to it. The measure is relative to where the walk is,
+/// so a curve whose sampling thins out towards an end keeps its end. A start is moved off
+/// points with less than this share of the median support.
+pub const MIN_SUPPORT_SHARE: Real = 0.125;
+
+/// The end of a walk skips the furthest `1/END_QUANTILE_SKIP` of the last step's points.
+pub const END_QUANTILE_SKIP: usize = 32;
+
+/// Stragglers are judged only from points with at least this support: where the thin cloud
+/// itself is this sparse (a thinly sampled tip), a lone point is as likely the curve's own.
+pub const MIN_SUPPORT_JUDGED: usize = 8;
+
 impl<const D: usize> Walker<'_, D> {
+    /// Number of other thin points within `h/2` of point `j`.
+    fn support(&self, j: usize) -> usize {
+        let cached = self.support_cache[j].get();
+        if cached != u32::MAX {
+            return cached as usize;
+        }
+        let mut n = 0usize;
+        self.index
+            .for_each_within(&self.pts[j], 0.5 * self.h, |_, _| n += 1);
+        let n = n.saturating_sub(1);
+        self.support_cache[j].set(n.min(u32::MAX as usize - 1) as u32);
+        n
+    }
+
+    /// Whether `j` may serve as a start (not a straggler against the median support).
+    fn supported(&self, j: usize) -> bool {
+        self.min_support == 0 || self.support(j) >= self.min_support
+    }
+
+    /// Whether `j` is a straggler for a walk whose current point has support `reference` (see
+    /// [`MIN_SUPPORT_SHARE`]).
+    fn straggler(&self, reference: usize, j: usize) -> bool {
+        reference >= MIN_SUPPORT_JUDGED
+            && (self.support(j) as Real) < MIN_SUPPORT_SHARE * reference as Real
+    }
+
+    /// Where a walk ending at this step ends: of the points the step consumed ahead of its
+    /// centre (`self.ahead`) that are not stragglers, the one furthest ahead after skipping the
+    /// furthest 1/[`END_QUANTILE_SKIP`] (so a lone stray point among many cannot set the end);
+    /// `None` when there is none.
+    fn end_point(&mut self, reference: usize) -> Option<Point<D>> {
+        let mut ahead = std::mem::take(&mut self.ahead);
+        ahead.retain(|&(_, j)| !self.straggler(reference, j));
+        ahead.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        let end = ahead
+            .len()
+            .checked_sub(1 + ahead.len() / END_QUANTILE_SKIP)
+            .map(|k| self.pts[ahead[k].1]);
+        self.ahead = ahead;
+        end
+    }
+
+    /// The straggler reference of a walk: the support of its current (last) point. (The median
+    /// over the last few points judges too strictly where the sampling thins out towards a tip.)
+    fn reference(&self, path: &[usize]) -> usize {
+        path.last().map_or(0, |&j| self.support(j))
+    }
+
     fn gather(&mut self, c: &Point<D>) {
         self.ball.clear();
         let ball = &mut self.ball;
@@ -102,14 +175,15 @@ impl<const D: usize> Walker<'_, D> {
     /// The paper takes the point furthest from `P*`; measuring along the local line instead
     /// keeps a straggler off to the side from pulling the walk away from the cloud.
     fn furthest_ahead(
-        &self,
+        &mut self,
         c: &Point<D>,
         cur: usize,
         line: &Point<D>,
         cos_turn: Real,
         radius: Real,
+        reference: usize,
     ) -> Option<(Real, usize)> {
-        let mut best: Option<(Real, usize)> = None;
+        self.cands.clear();
         for &j in &self.ball {
             if self.consumed[j] != FREE || j == cur {
                 continue;
@@ -120,15 +194,23 @@ impl<const D: usize> Walker<'_, D> {
             if d == 0.0 || d > radius || along < cos_turn * d {
                 continue;
             }
-            if best.is_none_or(|(ba, _)| along > ba) {
-                best = Some((along, j));
-            }
+            self.cands.push((along, j));
         }
-        best
+        // Furthest along first, ties by index; the first that is not a straggler wins, a
+        // straggler only when there is nothing else.
+        self.cands
+            .sort_unstable_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+        let first = self.cands.first().copied();
+        self.cands
+            .iter()
+            .copied()
+            .find(|&(_, j)| !self.straggler(reference, j))
+            .or(first)
     }
 
-    /// The point of the ball around `s` nearest to the ball's centroid: moves a start that
-    /// fell on a straggler onto the body of the thin cloud.
+    /// The point of the ball around `s` nearest to the ball's centroid, or when that is a
+    /// straggler the nearest point that is not: moves a start that fell on a straggler onto the
+    /// body of the thin cloud.
     fn settle(&mut self, s: usize) -> usize {
         let c = self.pts[s];
         self.gather(&c);
@@ -147,7 +229,16 @@ impl<const D: usize> Walker<'_, D> {
                 best = (d, j);
             }
         }
-        best.1
+        if self.supported(best.1) {
+            return best.1;
+        }
+        // A start on a straggler: the nearest point that is not one.
+        self.index
+            .nearest(&c, 64)
+            .into_iter()
+            .map(|(j, _)| j)
+            .find(|&j| self.supported(j))
+            .unwrap_or(best.1)
     }
 
     /// Moves `p` onto the local weighted quadratic of the thin points within `h` (one MLS step
@@ -214,6 +305,11 @@ impl<const D: usize> Walker<'_, D> {
             centroids: Vec::new(),
             end: self.pts[start],
         };
+        // For each step: where its centroids start, and the furthest point it consumed that is
+        // not a straggler (the end of the walk if it stops there).
+        let mut steps: Vec<(usize, Point<D>)> = Vec::new();
+        // The walk's centres so far, for the straggler reference.
+        let mut path = vec![start];
         let mut cur = start;
         let mut dir = heading;
         let mut first_step = first;
@@ -226,20 +322,21 @@ impl<const D: usize> Walker<'_, D> {
             } else {
                 line
             };
-            let mut best = self.furthest_ahead(&c, cur, &line, self.cos_turn, self.h);
+            let reference = self.reference(&path);
+            let mut best = self.furthest_ahead(&c, cur, &line, self.cos_turn, self.h, reference);
             if best.is_none() {
                 // Gap bridging: a sparse thin cloud can have holes a little wider than h.
                 // Look up to twice as far, but only in a narrow cone straight ahead.
                 let keep = std::mem::take(&mut self.ball);
                 self.gather_radius(&c, 2.0 * self.h);
-                best = self.furthest_ahead(&c, cur, &line, BRIDGE_COS, 2.0 * self.h);
+                best = self.furthest_ahead(&c, cur, &line, BRIDGE_COS, 2.0 * self.h, reference);
                 self.ball = keep;
             }
             *step_id += 1;
             // Centroids of the consumed points in bins of width h/2 along the line: about two
             // fit points per step, each an average across the thin cloud's residual width.
             let mut bins = [([0.0; D], 0usize); BINS];
-            let mut extreme = (0.0, c);
+            self.ahead.clear();
             for &j in &self.ball {
                 if self.consumed[j] != FREE {
                     continue;
@@ -254,25 +351,40 @@ impl<const D: usize> Walker<'_, D> {
                         .min(BINS - 1);
                     bins[b].0 = add(&bins[b].0, &v);
                     bins[b].1 += 1;
-                    if along > extreme.0 {
-                        extreme = (along, self.pts[j]);
+                    if along > 0.0 {
+                        self.ahead.push((along, j));
                     }
                 }
             }
+            let extreme = self.end_point(reference).unwrap_or(c);
+            steps.push((walk.centroids.len(), extreme));
             for (sum, count) in bins.iter().filter(|b| b.1 > 0) {
                 walk.centroids
                     .push(add(&c, &scale(sum, 1.0 / *count as Real)));
             }
             first_step = false;
             let Some((_, next)) = best else {
-                walk.end = extreme.1;
-                return walk;
+                break;
             };
             dir = normalize(&sub(&self.pts[next], &c)).unwrap_or(line);
             self.consumed[next] = *step_id;
             walk.points.push(next);
+            path.push(next);
             cur = next;
         }
+        // Never end on a straggler: undo trailing steps onto them (their points stay consumed,
+        // so no other walk takes them up).
+        while let Some(&last) = walk.points.last() {
+            path.pop();
+            if !self.straggler(self.reference(&path), last) {
+                break;
+            }
+            walk.points.pop();
+            let (from, _) = steps.pop().expect("one step per point and one more");
+            walk.centroids.truncate(from);
+        }
+        walk.end = steps.last().map_or(self.pts[start], |s| s.1);
+        walk
     }
 }
 
@@ -326,7 +438,12 @@ pub fn order<const D: usize>(thin: &[Point<D>], params: &OrderParams) -> Result<
         cos_turn: params.max_turn_degrees.to_radians().cos(),
         consumed: vec![FREE; n],
         ball: Vec::new(),
+        cands: Vec::new(),
+        ahead: Vec::new(),
+        min_support: 0,
+        support_cache: (0..n).map(|_| std::cell::Cell::new(u32::MAX)).collect(),
     };
+    w.min_support = min_support(&w);
     let mut starts = Vec::new();
     match params.start {
         Some(s) if s < n => starts.push(s),
@@ -422,6 +539,20 @@ fn furthest_from_centroid<const D: usize>(pts: &[Point<D>]) -> usize {
         }
     }
     best.1
+}
+
+/// [`MIN_SUPPORT_SHARE`] of the median support (thin points within `h/2`) over a
+/// deterministic sample of at most 1,000 thin points; 0 (no straggler test) below 20 points.
+fn min_support<const D: usize>(w: &Walker<'_, D>) -> usize {
+    let n = w.pts.len();
+    if n < 20 {
+        return 0;
+    }
+    let stride = n.div_ceil(1000);
+    let mut counts: Vec<usize> = (0..n).step_by(stride).map(|j| w.support(j)).collect();
+    let mid = counts.len() / 2;
+    let median = *counts.select_nth_unstable(mid).1;
+    ((MIN_SUPPORT_SHARE * median as Real).floor() as usize).max(1)
 }
 
 /// Starts tried by [`order`] before it settles for the walk that visits the most points.

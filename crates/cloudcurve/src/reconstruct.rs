@@ -4,6 +4,7 @@ use crate::bspline::{fit, BSpline, Fit, FitParams, ToleranceCriterion};
 use crate::error::{Error, Result};
 use crate::mls::{thin_with, ThinParams, Thinning};
 use crate::ordering::{order, OrderParams, Ordering};
+use crate::outliers::{reject_outliers, OutlierParams, OutlierRejection};
 use crate::point::{add, dot, sub, validate_finite, Aabb, Point, Real};
 use serde::Serialize;
 use std::time::Instant;
@@ -29,6 +30,12 @@ pub struct ReconstructParams {
     pub closed: Option<bool>,
     /// Number of curve samples in the result (≥ 2; default 1000).
     pub samples: usize,
+    /// Reconstruct only this piece of a cloud that falls apart into several (0 = the largest;
+    /// see [`components`]); `None` refuses such a cloud, naming its pieces.
+    pub component: Option<usize>,
+    /// Rejection of scattered outliers before thinning (not in the paper; on by default, see
+    /// [`crate::outliers`]).
+    pub outliers: OutlierParams,
 }
 
 impl Default for ReconstructParams {
@@ -42,6 +49,8 @@ impl Default for ReconstructParams {
             fit_tolerance: None,
             closed: None,
             samples: 1000,
+            component: None,
+            outliers: OutlierParams::default(),
         }
     }
 }
@@ -68,6 +77,14 @@ pub struct ResolvedParams {
     pub closed_requested: Option<bool>,
     /// Number of samples.
     pub samples: usize,
+    /// The piece reconstructed (`null` = the whole cloud).
+    pub component: Option<usize>,
+    /// Whether scattered outliers were looked for.
+    pub reject_outliers: bool,
+    /// `k` of the outlier density test.
+    pub outlier_k: usize,
+    /// Factor of the outlier density test.
+    pub outlier_factor: Real,
 }
 
 /// Wall time of each stage, in milliseconds.
@@ -88,6 +105,8 @@ pub struct Timings {
 pub struct Reconstruction<const D: usize> {
     /// Number of input points.
     pub input_points: usize,
+    /// The outlier test: which input points were set aside before thinning.
+    pub outliers: OutlierRejection,
     /// The thinning stage (thin cloud, per-pass reports).
     pub thinning: Thinning<D>,
     /// The ordering stage.
@@ -250,38 +269,15 @@ fn check_single_component<const D: usize>(
     if (ordering.unvisited as Real) <= MAX_UNVISITED_SHARE * n as Real {
         return Ok(());
     }
-    let emst = crate::emst::Emst::new(thin_points);
-    let mut parent: Vec<usize> = (0..n).collect();
-    fn find(parent: &mut [usize], mut i: usize) -> usize {
-        while parent[i] != i {
-            parent[i] = parent[parent[i]];
-            i = parent[i];
-        }
-        i
-    }
-    for e in emst.edges().iter().filter(|e| e.length <= 2.0 * h) {
-        let (a, b) = (
-            find(&mut parent, e.a as usize),
-            find(&mut parent, e.b as usize),
-        );
-        if a != b {
-            parent[a.max(b)] = a.min(b);
-        }
-    }
-    let mut sizes = std::collections::BTreeMap::new();
-    for i in 0..n {
-        *sizes.entry(find(&mut parent, i)).or_insert(0usize) += 1;
-    }
-    let mut sizes: Vec<usize> = sizes.into_values().collect();
-    sizes.sort_unstable_by(|a, b| b.cmp(a));
-    let shown: Vec<String> = sizes.iter().take(5).map(|s| s.to_string()).collect();
+    let parts = components(thin_points, 2.0 * h);
+    let sizes: Vec<usize> = parts.iter().map(Vec::len).collect();
     let reason = if sizes.len() > 1 {
         format!(
-            "the cloud falls apart into {} separate parts (sizes {}{}) with gaps wider than 2h = {:.4}; \
-             reconstruct each part on its own, or raise --h to bridge the gaps",
+            "the cloud falls apart into {} separate parts (sizes {}) with gaps wider than 2h = {:.4}; \
+             reconstruct one part with --component K (0 = the largest, 1 = the next, …), \
+             or raise --h to bridge the gaps",
             sizes.len(),
-            shown.join(", "),
-            if sizes.len() > 5 { ", …" } else { "" },
+            sizes_text(&parts),
             2.0 * h
         )
     } else {
@@ -293,6 +289,53 @@ fn check_single_component<const D: usize>(
         )
     };
     Err(Error::NotCurveLike { reason })
+}
+
+/// The pieces of `points` when points closer than `link` are joined (the EMST cut at longer
+/// edges), largest first; equal sizes by their smallest index. Each piece lists its point
+/// indices ascending.
+pub fn components<const D: usize>(points: &[Point<D>], link: Real) -> Vec<Vec<u32>> {
+    let n = points.len();
+    let emst = crate::emst::Emst::new(points);
+    let mut parent: Vec<usize> = (0..n).collect();
+    fn find(parent: &mut [usize], mut i: usize) -> usize {
+        while parent[i] != i {
+            parent[i] = parent[parent[i]];
+            i = parent[i];
+        }
+        i
+    }
+    for e in emst.edges().iter().filter(|e| e.length <= link) {
+        let (a, b) = (
+            find(&mut parent, e.a as usize),
+            find(&mut parent, e.b as usize),
+        );
+        if a != b {
+            parent[a.max(b)] = a.min(b);
+        }
+    }
+    // Roots are the smallest index of their piece, so a BTreeMap keyed by root lists pieces
+    // by smallest index; a stable sort by size then gives the documented order.
+    let mut pieces = std::collections::BTreeMap::<usize, Vec<u32>>::new();
+    for i in 0..n {
+        pieces
+            .entry(find(&mut parent, i))
+            .or_default()
+            .push(i as u32);
+    }
+    let mut pieces: Vec<Vec<u32>> = pieces.into_values().collect();
+    pieces.sort_by_key(|p| std::cmp::Reverse(p.len()));
+    pieces
+}
+
+/// "812, 640, 12, …": the sizes of the first five pieces.
+fn sizes_text(parts: &[Vec<u32>]) -> String {
+    let shown: Vec<String> = parts.iter().take(5).map(|p| p.len().to_string()).collect();
+    format!(
+        "{}{}",
+        shown.join(", "),
+        if parts.len() > 5 { ", …" } else { "" }
+    )
 }
 
 fn translate_curve<const D: usize>(curve: &BSpline<D>, by: &Point<D>) -> Result<BSpline<D>> {
@@ -319,7 +362,8 @@ fn translate<const D: usize>(points: &mut [Point<D>], by: &Point<D>) {
 ///
 /// # Algorithm
 /// The cloud is first translated to its bounding-box centre (so coordinates near 10¹² lose no
-/// precision), then thinned by iterated MLS ([`crate::mls::thin`], §2–§4), ordered
+/// precision), cleared of scattered outliers by a density test ([`crate::outliers`]; not in
+/// the paper, on by default), then thinned by iterated MLS ([`crate::mls::thin`], §2–§4), ordered
 /// ([`crate::ordering::order`], §5) and fitted with a least-squares B-spline
 /// ([`crate::bspline::fit`], §5 and Piegl & Tiller §9.4.1); the results are translated back.
 ///
@@ -379,8 +423,19 @@ pub fn reconstruct_with<const D: usize>(
     translate(&mut local, &neg);
 
     let t = Instant::now();
+    let outliers = reject_outliers(&local, &params.outliers, params.thin.work_points)?;
+    if !outliers.rejected.is_empty() {
+        local = outliers.kept(&local);
+    }
+    if local.len() < 3 {
+        return Err(Error::TooFewPoints {
+            stage: "reconstruction after outlier rejection",
+            needed: 3,
+            got: local.len(),
+        });
+    }
     let mut thinning = thin_with(&local, &params.thin, progress)?;
-    check_elongated(&thinning, points.len())?;
+    check_elongated(&thinning, local.len())?;
     let t_thin = ms(t);
 
     let t = Instant::now();
@@ -392,7 +447,7 @@ pub fn reconstruct_with<const D: usize>(
     // A very large thin cloud is ordered through an order-independent subsample of about
     // ORDER_POINTS of its points: the walk and the fit points need the thin curve's shape, and
     // at that density its centroids are already far below the cloud's residual.
-    let order_subset: Vec<u32> = if thinning.points.len() > ORDER_POINTS {
+    let mut order_subset: Vec<u32> = if thinning.points.len() > ORDER_POINTS {
         crate::mls::thinning::working_subset(&thinning.points, ORDER_POINTS)
             .into_iter()
             .map(|i| i as u32)
@@ -400,6 +455,42 @@ pub fn reconstruct_with<const D: usize>(
     } else {
         Vec::new()
     };
+    if let Some(k) = params.component {
+        // One part of a cloud that falls apart: the k-th largest piece of the thin cloud (or
+        // of its ordering subsample) cut at gaps wider than the walk bridges.
+        let base: Vec<Point<D>> = if order_subset.is_empty() {
+            thinning.points.clone()
+        } else {
+            order_subset
+                .iter()
+                .map(|&i| thinning.points[i as usize])
+                .collect()
+        };
+        let parts = components(&base, 2.0 * h);
+        let Some(part) = parts.get(k) else {
+            return Err(Error::InvalidParameter {
+                name: "component",
+                value: k.to_string(),
+                reason: format!(
+                    "the cloud has {} part(s) at gaps wider than 2h = {:.4} (sizes {}); \
+                     0 is the largest",
+                    parts.len(),
+                    2.0 * h,
+                    sizes_text(&parts)
+                ),
+            });
+        };
+        order_subset = part
+            .iter()
+            .map(|&i| {
+                if order_subset.is_empty() {
+                    i
+                } else {
+                    order_subset[i as usize]
+                }
+            })
+            .collect();
+    }
     let subset: Vec<Point<D>>;
     let walk_points = if order_subset.is_empty() {
         &thinning.points
@@ -475,6 +566,10 @@ pub fn reconstruct_with<const D: usize>(
     Ok(Reconstruction {
         input_points: points.len(),
         params: ResolvedParams {
+            component: params.component,
+            reject_outliers: params.outliers.enabled,
+            outlier_k: params.outliers.k,
+            outlier_factor: params.outliers.factor,
             thin: thinning.params,
             h,
             seed: params.seed,
@@ -485,6 +580,7 @@ pub fn reconstruct_with<const D: usize>(
             closed_requested: params.closed,
             samples: params.samples,
         },
+        outliers,
         thinning,
         ordering,
         fit: fitted,

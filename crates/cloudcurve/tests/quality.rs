@@ -138,3 +138,88 @@ fn a_2d_cloud_embedded_in_a_plane_of_space_gives_the_2d_curve() {
         }
     }
 }
+
+/// With 2% of the points added again as outliers uniform over the bounding box (issue bound:
+/// Hausdorff ≤ 1.5 r, coverage ≥ 98 %), every family and profile at `n` points, and at least
+/// `min_rejected` of the outliers set aside. (A sparse cloud links more of them to the band:
+/// at 1,000 points the band's own spacing reaches a good part of a half-thickness.)
+fn run_with_outliers(n: usize, profiles: &[Thickness], min_rejected: f64) {
+    fn one<const D: usize>(mut syn: Synthetic<D>, min_rejected: f64, failures: &mut Vec<String>) {
+        let r = syn.mean_half_thickness;
+        let truth = supported_span(&syn.centre, syn.closed, &syn.points).to_vec();
+        let added = syn.add_outliers(0.02, 11).unwrap();
+        let rec = match reconstruct(&syn.points, &ReconstructParams::default()) {
+            Ok(rec) => rec,
+            Err(e) => return failures.push(format!("{}: {e}", syn.name)),
+        };
+        let cmp = compare_polylines(&rec.samples, rec.closed, &truth, syn.closed, r);
+        let rejected = rec.outliers.rejected.len();
+        let line = format!(
+            "{:<8} n={:<6} +{added} outliers, {rejected} rejected: closed={} hausdorff/r={:.3} coverage={:.4}",
+            syn.name,
+            syn.points.len(),
+            rec.closed,
+            cmp.hausdorff / r,
+            cmp.coverage
+        );
+        println!("{line}");
+        if rec.closed != syn.closed
+            || cmp.hausdorff > 1.5 * r
+            || cmp.coverage < 0.98
+            || (rejected as f64) < min_rejected * added as f64
+        {
+            failures.push(line);
+        }
+    }
+    let mut failures = Vec::new();
+    for &t in profiles {
+        for shape in Shape2::ALL {
+            one(
+                curve2(shape, &params(n, t)).unwrap(),
+                min_rejected,
+                &mut failures,
+            );
+        }
+        for shape in Shape3::ALL {
+            one(
+                tube3(shape, &params(n, t)).unwrap(),
+                min_rejected,
+                &mut failures,
+            );
+        }
+    }
+    assert!(failures.is_empty(), "failed:\n{}", failures.join("\n"));
+}
+
+#[test]
+fn clouds_of_10000_points_with_2_percent_outliers_stay_within_bounds() {
+    run_with_outliers(10_000, &PROFILES, 0.5);
+}
+
+#[test]
+fn constant_thickness_clouds_of_1000_points_with_2_percent_outliers_stay_within_bounds() {
+    run_with_outliers(1000, &[Thickness::Constant], 0.0);
+}
+
+#[test]
+fn without_the_outlier_step_2_percent_outliers_pull_the_curve_away() {
+    // The step earns its place: on this cloud the curve without it strays beyond the bound.
+    let p = GenerateParams {
+        points: 10_000,
+        seed: 1,
+        ..GenerateParams::default()
+    };
+    let mut syn = curve2(Shape2::Spiral, &p).unwrap();
+    let r = syn.mean_half_thickness;
+    let truth = supported_span(&syn.centre, syn.closed, &syn.points).to_vec();
+    syn.add_outliers(0.02, 1).unwrap();
+    let mut off = ReconstructParams::default();
+    off.outliers.enabled = false;
+    let rec = reconstruct(&syn.points, &off).unwrap();
+    let without = compare_polylines(&rec.samples, rec.closed, &truth, false, r).hausdorff / r;
+    let rec = reconstruct(&syn.points, &ReconstructParams::default()).unwrap();
+    let with = compare_polylines(&rec.samples, rec.closed, &truth, false, r).hausdorff / r;
+    println!("spiral n=10000 +2% outliers: hausdorff/r without {without:.3}, with {with:.3}");
+    assert!(with <= 1.5, "{with}");
+    assert!(without > 1.5, "{without}");
+}

@@ -31,18 +31,26 @@ pub fn run(a: &GenerateArgs) -> Result<()> {
             a.random_normal_signs,
             a.seed,
         )?;
-        return write_pipe(a, &s);
+        return write_pipe(a, &with_outliers(a, s)?);
     }
     if let Ok(shape) = a.shape.parse::<Shape2>() {
-        write(a, &generate::curve2(shape, &params)?)
+        write(a, &with_outliers(a, generate::curve2(shape, &params)?)?)
     } else if let Ok(shape) = a.shape.parse::<Shape3>() {
-        write(a, &generate::tube3(shape, &params)?)
+        write(a, &with_outliers(a, generate::tube3(shape, &params)?)?)
     } else {
         bail!(
             "unknown shape {:?}: expected one of sine, spiral, arc, ellipse (2D), helix, trefoil, spiral3 (3D) or pipe",
             a.shape
         )
     }
+}
+
+/// Adds `--outliers` (a fraction of the points, uniform over the bounding box).
+fn with_outliers<const D: usize>(a: &GenerateArgs, mut s: Synthetic<D>) -> Result<Synthetic<D>> {
+    if a.outliers > 0.0 || a.outliers.is_nan() {
+        s.add_outliers(a.outliers, a.seed)?;
+    }
+    Ok(s)
 }
 
 fn is_ply(path: &Path) -> bool {

@@ -73,9 +73,10 @@ fn finish<const D: usize>(
     if !a.quiet {
         let last = rec.thinning.passes.last();
         eprintln!(
-            "cloudcurve: {} points ({}D) → {} passes (last moved {}) → {} ordered points → {} {} B-spline, {} control points, max fit error {:.4} (tolerance {:.4}) → {}",
+            "cloudcurve: {} points ({}D){} → {} passes (last moved {}) → {} ordered points → {} {} B-spline, {} control points, max fit error {:.4} (tolerance {:.4}) → {}",
             rec.input_points,
             D,
+            outlier_note(rec.outliers.rejected.len(), rec.input_points),
             rec.thinning.passes.len(),
             last.map(|p| p.moved).unwrap_or(0),
             rec.ordering.points.len(),
@@ -88,6 +89,23 @@ fn finish<const D: usize>(
         );
     }
     Ok(())
+}
+
+/// ", 37 outliers set aside (1.8%)", or nothing when none were.
+fn outlier_note(rejected: usize, total: usize) -> String {
+    if rejected == 0 {
+        return String::new();
+    }
+    format!(
+        ", {rejected} outlier{} set aside ({:.1}%{})",
+        if rejected == 1 { "" } else { "s" },
+        100.0 * rejected as f64 / total.max(1) as f64,
+        if rejected * 10 > total {
+            "; many: if the cloud's density varies strongly, try --keep-outliers"
+        } else {
+            ""
+        }
+    )
 }
 
 fn ordinal_degree(p: usize) -> String {

@@ -583,3 +583,46 @@ pub fn pipe_surface(
         normals: Some(normals),
     })
 }
+
+impl<const D: usize> Synthetic<D> {
+    /// Adds `round(fraction × points)` outliers drawn uniformly over the cloud's bounding box
+    /// (issue tests of outlier rejection: "2% of points scattered uniformly over the bounding
+    /// box") and shuffles them in with a generator seeded by `seed`. Returns how many were
+    /// added. The centre curve and thickness figures are unchanged; [`Synthetic::normals`] of a
+    /// pipe surface gets a random unit normal for each outlier.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] (`outliers`) unless `0 ≤ fraction ≤ 1`.
+    pub fn add_outliers(&mut self, fraction: Real, seed: u64) -> Result<usize> {
+        if !(0.0..=1.0).contains(&fraction) {
+            return Err(invalid(
+                "outliers",
+                fraction,
+                "must be a fraction in [0, 1]",
+            ));
+        }
+        let Some(bbox) = crate::point::Aabb::of(&self.points) else {
+            return Ok(0);
+        };
+        let count = (fraction * self.points.len() as Real).round() as usize;
+        let mut rng = Rng::new(seed ^ 0x6f75_746c_6965_7273);
+        for _ in 0..count {
+            let p: Point<D> = std::array::from_fn(|k| rng.range(bbox.min[k], bbox.max[k]));
+            self.points.push(p);
+            if let Some(normals) = self.normals.as_mut() {
+                let mut v: Point<D> = std::array::from_fn(|_| rng.normal());
+                let l = norm(&v).max(Real::MIN_POSITIVE);
+                v = scale(&v, 1.0 / l);
+                normals.push(v);
+            }
+        }
+        // One permutation for points and normals alike.
+        let mut order: Vec<usize> = (0..self.points.len()).collect();
+        rng.shuffle(&mut order);
+        self.points = order.iter().map(|&i| self.points[i]).collect();
+        if let Some(normals) = self.normals.as_mut() {
+            *normals = order.iter().map(|&i| normals[i]).collect();
+        }
+        Ok(count)
+    }
+}

@@ -85,6 +85,13 @@ fn document<const D: usize>(rec: &Reconstruction<D>, timings: bool) -> Document<
         thin_points: Points(&rec.thinning.points),
         parameters: serde_json::to_value(&rec.params).unwrap_or(Value::Null),
         diagnostics: json!({
+            "outliers": {
+                "applied": rec.outliers.applied,
+                "rejected": rec.outliers.rejected.len(),
+                "median_kth_distance": rec.outliers.median_distance,
+                "threshold": if rec.outliers.applied { Some(rec.outliers.threshold) } else { None },
+                "rejected_indices": &rec.outliers.rejected,
+            },
             "passes": passes,
             "spacing": rec.thinning.spacing,
             "half_thickness_estimate": rec.thinning.half_thickness,
