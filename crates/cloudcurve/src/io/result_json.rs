@@ -55,15 +55,39 @@ struct Document<'a, const D: usize> {
     timings_ms: Option<Value>,
 }
 
-fn document<const D: usize>(rec: &Reconstruction<D>, timings: bool) -> Document<'_, D> {
-    let curve = rec.curve();
-    let (u0, u1) = curve.domain();
+/// The `diagnostics` object of the [`to_json`] document on its own: the per-pass reports,
+/// the spacing and half-thickness estimates, the ordering and the fit errors. Small (it holds
+/// no point lists), so bindings can offer it without serialising the whole result.
+pub fn diagnostics<const D: usize>(rec: &Reconstruction<D>) -> Value {
     let passes: Vec<Value> = rec
         .thinning
         .passes
         .iter()
         .map(|p| serde_json::to_value(p).unwrap_or(Value::Null))
         .collect();
+    json!({
+        "passes": passes,
+        "spacing": rec.thinning.spacing,
+        "half_thickness_estimate": rec.thinning.half_thickness,
+        "ordering": {
+            "start": rec.ordering.start,
+            "ordered_points": rec.ordering.points.len(),
+            "unvisited_thin_points": rec.ordering.unvisited,
+            "closed_detected": rec.ordering.closed,
+        },
+        "fit": {
+            "control_points": rec.fit.control_points,
+            "max_error": rec.fit.max_error,
+            "rms_error": rec.fit.rms_error,
+            "mean_error": rec.fit.mean_error,
+            "tolerance_met": rec.fit.tolerance_met,
+        },
+    })
+}
+
+fn document<const D: usize>(rec: &Reconstruction<D>, timings: bool) -> Document<'_, D> {
+    let curve = rec.curve();
+    let (u0, u1) = curve.domain();
     Document {
         format: "cloudcurve-result",
         version: RESULT_VERSION,
@@ -84,24 +108,7 @@ fn document<const D: usize>(rec: &Reconstruction<D>, timings: bool) -> Document<
         fit_points: Points(&rec.ordering.fit_points),
         thin_points: Points(&rec.thinning.points),
         parameters: serde_json::to_value(&rec.params).unwrap_or(Value::Null),
-        diagnostics: json!({
-            "passes": passes,
-            "spacing": rec.thinning.spacing,
-            "half_thickness_estimate": rec.thinning.half_thickness,
-            "ordering": {
-                "start": rec.ordering.start,
-                "ordered_points": rec.ordering.points.len(),
-                "unvisited_thin_points": rec.ordering.unvisited,
-                "closed_detected": rec.ordering.closed,
-            },
-            "fit": {
-                "control_points": rec.fit.control_points,
-                "max_error": rec.fit.max_error,
-                "rms_error": rec.fit.rms_error,
-                "mean_error": rec.fit.mean_error,
-                "tolerance_met": rec.fit.tolerance_met,
-            },
-        }),
+        diagnostics: diagnostics(rec),
         timings_ms: timings.then(|| serde_json::to_value(rec.timings).unwrap_or(Value::Null)),
     }
 }
@@ -158,5 +165,6 @@ mod tests {
         assert_eq!(v["format"], "cloudcurve-result");
         assert!(v.get("timings_ms").is_none());
         assert_eq!(v["thin_points"].as_array().unwrap().len(), 800);
+        assert_eq!(v["diagnostics"], diagnostics(&rec));
     }
 }
