@@ -1,0 +1,42 @@
+"""Curve reconstruction from unorganized, thick 2D/3D point clouds and pipe surfaces.
+
+After In-Kwon Lee, *Curve reconstruction from unorganized points*, Computer Aided Geometric
+Design 17 (2000) 161–177: moving least-squares thinning with neighbourhoods along the
+Euclidean minimum spanning tree (§2–§4), ordering of the thin cloud (§5), a least-squares
+B-spline fit (§5) and pipe surfaces from points with normals (§6).
+
+>>> import cloudcurve
+>>> cloud = cloudcurve.generate("spiral", n=2000, seed=1)
+>>> rec = cloudcurve.reconstruct(cloud.points)
+>>> rec.curve.evaluate([0.0, 0.5, 1.0]).shape
+(3, 2)
+
+Functions: :func:`reconstruct`, :func:`pipe`, :func:`generate`. Results: :class:`Reconstruction`,
+:class:`Pipe`, :class:`Curve`, :class:`Synthetic`. Errors: :class:`CloudcurveError`.
+"""
+
+from ._native import (
+    RESULT_VERSION,
+    CloudcurveError,
+    Curve,
+    Pipe,
+    Reconstruction,
+    Synthetic,
+    __version__,
+    generate,
+    pipe,
+    reconstruct,
+)
+
+__all__ = [
+    "RESULT_VERSION",
+    "CloudcurveError",
+    "Curve",
+    "Pipe",
+    "Reconstruction",
+    "Synthetic",
+    "__version__",
+    "generate",
+    "pipe",
+    "reconstruct",
+]

@@ -1,0 +1,342 @@
+"""Type stubs of ``cloudcurve`` (the extension module ``cloudcurve._native``, re-exported).
+
+Curve reconstruction from unorganized, thick 2D/3D point clouds after In-Kwon Lee, *Curve
+reconstruction from unorganized points*, CAGD 17 (2000) 161–177, and pipe surfaces (its §6).
+"""
+
+from typing import Any, Literal, Optional, Tuple, Union, final
+
+import numpy as np
+import numpy.typing as npt
+
+__all__ = [
+    "RESULT_VERSION",
+    "CloudcurveError",
+    "Curve",
+    "Pipe",
+    "Reconstruction",
+    "Synthetic",
+    "__version__",
+    "generate",
+    "pipe",
+    "reconstruct",
+]
+
+__version__: str
+"""The package version (the Rust workspace's)."""
+
+RESULT_VERSION: int
+"""Version of the ``cloudcurve-result`` JSON format that ``to_json()`` writes."""
+
+_Float = Union[float, npt.ArrayLike]
+
+class CloudcurveError(ValueError):
+    """A refusal or failure of the library, with the message the command line prints.
+
+    ``kind`` says which (``"non_finite"``, ``"too_few_points"``, ``"invalid_parameter"``,
+    ``"degenerate"``, ``"not_curve_like"``, ``"not_a_pipe"``, ``"fit"``, ``"read"``,
+    ``"write"``, ``"other"``); ``parameter`` names the bad parameter as the command line
+    spells it; ``criterion`` names the failed pipe criterion (§6).
+    """
+
+    kind: Optional[str]
+    parameter: Optional[str]
+    criterion: Optional[str]
+
+@final
+class Curve:
+    """A non-rational B-spline curve of degree ``p`` in 2D or 3D (Piegl & Tiller eq. 3.1).
+
+    Closed curves are stored wrapped (the last ``degree`` control points repeat the first),
+    so ``scipy.interpolate.BSpline(c.knots, c.control_points, c.degree)`` is the same curve.
+    """
+
+    def __new__(
+        cls,
+        degree: int,
+        knots: npt.ArrayLike,
+        control_points: npt.ArrayLike,
+        closed: bool = False,
+    ) -> "Curve":
+        """A curve from its degree, knot vector and control points (checked)."""
+
+    @property
+    def degree(self) -> int:
+        """The degree ``p``."""
+
+    @property
+    def knots(self) -> npt.NDArray[np.float64]:
+        """The knot vector, ``n + p + 1`` non-decreasing values."""
+
+    @property
+    def control_points(self) -> npt.NDArray[np.float64]:
+        """The stored control points, shape ``(n, D)`` (wrapped when closed)."""
+
+    @property
+    def closed(self) -> bool:
+        """Whether the curve is closed (periodic, stored wrapped)."""
+
+    @property
+    def dimension(self) -> int:
+        """The dimension ``D`` (2 or 3)."""
+
+    @property
+    def domain(self) -> Tuple[float, float]:
+        """The parameter domain ``(t_p, t_n)``."""
+
+    def evaluate(self, u: _Float) -> npt.NDArray[np.float64]:
+        """``C(u)`` (de Boor), shape ``u.shape + (D,)``; clamped (open) or wrapped (closed)."""
+
+    def __call__(self, u: _Float) -> npt.NDArray[np.float64]:
+        """Same as :meth:`evaluate`."""
+
+    def derivative(self, u: _Float, order: int = 1) -> npt.NDArray[np.float64]:
+        """The derivative of order ``order`` at ``u``, shape ``u.shape + (D,)``."""
+
+    def sample(self, n: int) -> npt.NDArray[np.float64]:
+        """``n`` points at evenly spaced parameters, both ends included, shape ``(n, D)``."""
+
+    def project(
+        self, points: npt.ArrayLike
+    ) -> Tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+        """``(u, feet, distances)`` of the closest curve point to each of ``points`` (..., D)."""
+
+@final
+class Reconstruction:
+    """The result of :func:`reconstruct`: the curve, every stage, parameters, diagnostics."""
+
+    @property
+    def dimension(self) -> int:
+        """The dimension of the points (2 or 3)."""
+
+    @property
+    def input_points(self) -> int:
+        """Number of input points."""
+
+    @property
+    def closed(self) -> bool:
+        """Whether the curve is closed (detected by the ordering walk, §5, unless forced)."""
+
+    @property
+    def curve(self) -> Curve:
+        """The fitted B-spline (§5)."""
+
+    @property
+    def degree(self) -> int:
+        """The curve's degree."""
+
+    @property
+    def knots(self) -> npt.NDArray[np.float64]:
+        """The curve's knot vector."""
+
+    @property
+    def control_points(self) -> npt.NDArray[np.float64]:
+        """The curve's stored control points, shape ``(n, D)``."""
+
+    @property
+    def samples(self) -> npt.NDArray[np.float64]:
+        """The curve at evenly spaced parameters, shape ``(samples, D)``."""
+
+    @property
+    def sample_parameters(self) -> npt.NDArray[np.float64]:
+        """The parameter of each sample, shape ``(samples,)``."""
+
+    @property
+    def thin_points(self) -> npt.NDArray[np.float64]:
+        """The thin cloud (§2–§4), one point per input point, in input order."""
+
+    @property
+    def ordered_points(self) -> npt.NDArray[np.float64]:
+        """The thin points visited by the ordering walk, in curve order (§5)."""
+
+    @property
+    def ordered_indices(self) -> npt.NDArray[np.int64]:
+        """Input index of each ordered point."""
+
+    @property
+    def fit_points(self) -> npt.NDArray[np.float64]:
+        """The points the B-spline was fitted to, in curve order."""
+
+    @property
+    def params(self) -> dict[str, Any]:
+        """Every parameter value used, automatic ones included (the result's ``parameters``)."""
+
+    @property
+    def diagnostics(self) -> dict[str, Any]:
+        """Per-pass reports, spacing, half-thickness, ordering and fit errors."""
+
+    @property
+    def timings(self) -> dict[str, float]:
+        """Wall time of each stage in milliseconds."""
+
+    def to_json(self, timings: bool = False) -> str:
+        """The ``cloudcurve-result`` document, as ``cloudcurve reconstruct`` writes it."""
+
+@final
+class Pipe:
+    """The result of :func:`pipe`: radius, spine, surface error and criteria (§6)."""
+
+    @property
+    def radius(self) -> float:
+        """The pipe radius (given, or estimated about the spine)."""
+
+    @property
+    def radius_uncertainty(self) -> float:
+        """Standard error of the radius (spread of the distances to the spine / √points)."""
+
+    @property
+    def radius_estimate(self) -> dict[str, Any]:
+        """The result's ``radius`` object."""
+
+    @property
+    def spine(self) -> Reconstruction:
+        """The spine's reconstruction from the translated cloud (Fig. 17(c)–(e))."""
+
+    @property
+    def curve(self) -> Curve:
+        """The spine curve."""
+
+    @property
+    def closed(self) -> bool:
+        """Whether the spine is closed."""
+
+    @property
+    def spine_length(self) -> float:
+        """Length of the spine."""
+
+    @property
+    def input_points(self) -> int:
+        """Number of input surface points."""
+
+    @property
+    def surface_distances(self) -> npt.NDArray[np.float64]:
+        """Distance of every input point to the rebuilt pipe, in input order."""
+
+    @property
+    def surface_error(self) -> dict[str, Any]:
+        """Mean, RMS, max and percentiles of ``surface_distances`` (also relative to ``r``)."""
+
+    @property
+    def translated(self) -> npt.NDArray[np.float64]:
+        """The points moved by ``r`` along their normals onto the axis (Fig. 17(c))."""
+
+    @property
+    def normals(self) -> npt.NDArray[np.float64]:
+        """The unit normals used, oriented towards the spine."""
+
+    @property
+    def normals_estimated(self) -> bool:
+        """Whether the normals were estimated by local PCA."""
+
+    @property
+    def normals_flipped(self) -> int:
+        """How many normals pointed away from the spine and were flipped."""
+
+    @property
+    def criteria(self) -> list[dict[str, Any]]:
+        """Every "is this a pipe?" criterion checked, with value and threshold."""
+
+    @property
+    def params(self) -> dict[str, Any]:
+        """The result's ``parameters`` (the spine's, plus ``pipe``)."""
+
+    @property
+    def diagnostics(self) -> dict[str, Any]:
+        """The result's ``diagnostics`` (the spine's, plus ``pipe``)."""
+
+    def mesh(
+        self, segments: int = 32
+    ) -> Tuple[npt.NDArray[np.float64], npt.NDArray[np.int64]]:
+        """The rebuilt pipe (Fig. 17(f)) as ``(vertices (V, 3), faces (F, 3))``."""
+
+    def to_json(self, timings: bool = False) -> str:
+        """The pipe's ``cloudcurve-result`` document, as ``cloudcurve pipe`` writes it."""
+
+@final
+class Synthetic:
+    """A seeded synthetic cloud with its true centre curve, from :func:`generate`."""
+
+    @property
+    def name(self) -> str:
+        """The shape's name (``"pipe-<spine>"`` for a pipe surface)."""
+
+    @property
+    def dimension(self) -> int:
+        """The dimension of the points (2 or 3)."""
+
+    @property
+    def points(self) -> npt.NDArray[np.float64]:
+        """The cloud, shape ``(N, D)``."""
+
+    @property
+    def truth(self) -> npt.NDArray[np.float64]:
+        """The true centre curve as a dense polyline, shape ``(M, D)``."""
+
+    @property
+    def normals(self) -> Optional[npt.NDArray[np.float64]]:
+        """Unit normals of a pipe surface, shape ``(N, 3)``; ``None`` otherwise."""
+
+    @property
+    def closed(self) -> bool:
+        """Whether the centre curve is closed."""
+
+    @property
+    def mean_half_thickness(self) -> float:
+        """Mean half-thickness (tube or pipe radius in 3D)."""
+
+    @property
+    def max_half_thickness(self) -> float:
+        """Largest distance of a point from the centre curve."""
+
+def reconstruct(
+    points: npt.ArrayLike,
+    *,
+    h0: Optional[float] = None,
+    eps_h: Optional[float] = None,
+    rho0: float = 0.7,
+    h_max: Optional[float] = None,
+    fixed_h: bool = False,
+    neighbourhood: Literal["emst", "ball"] = "emst",
+    weight: Literal["cubic", "gaussian"] = "cubic",
+    tolerance: Optional[float] = None,
+    passes: int = 2,
+    min_neighbours: int = 12,
+    max_neighbours: int = 3000,
+    work_points: int = 10000,
+    h: Optional[float] = None,
+    degree: int = 2,
+    control_points: Optional[int] = None,
+    fit_tolerance: Optional[float] = None,
+    closed: Optional[bool] = None,
+    samples: int = 1000,
+    seed: int = 0,
+) -> Reconstruction:
+    """Reconstructs a B-spline curve from a thick 2D or 3D point cloud (Lee 2000, §2–§5).
+
+    The keywords are the flags of ``cloudcurve reconstruct``; ``None`` means chosen from
+    the cloud (reported in ``Reconstruction.params``).
+    """
+
+def pipe(
+    points: npt.ArrayLike,
+    normals: Optional[npt.ArrayLike] = None,
+    *,
+    radius: Optional[float] = None,
+    seed: int = 0,
+) -> Pipe:
+    """Reconstructs a pipe surface from points with or without normals (Lee 2000, §6)."""
+
+def generate(
+    shape: str,
+    n: int = 1000,
+    seed: int = 1,
+    *,
+    thickness: Literal["constant", "varying"] = "constant",
+    ratio: float = 3.0,
+    half_thickness: Optional[float] = None,
+    spine: Literal["helix", "trefoil", "spiral3"] = "helix",
+    radius: Optional[float] = None,
+    perturbation: float = 0.02,
+    random_normal_signs: bool = False,
+) -> Synthetic:
+    """A seeded synthetic cloud with its known centre curve, as ``cloudcurve generate`` makes it."""

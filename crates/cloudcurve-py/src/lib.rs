@@ -1,0 +1,47 @@
+//! Python bindings of [`cloudcurve`]: the extension module `cloudcurve._native`, re-exported
+//! by the `cloudcurve` Python package (`python/cloudcurve/__init__.py`).
+//!
+//! Only glue lives here: NumPy arrays in and out, keyword arguments mapped to the library's
+//! parameters as the command line maps its flags, the library's errors raised as
+//! `cloudcurve.CloudcurveError` with the command line's message, and the GIL released while
+//! the library computes. Built with maturin (`pyproject.toml`); tested from Python
+//! (`tests/*.py`).
+//!
+//! | Python | library |
+//! |---|---|
+//! | `reconstruct(points, **params)` → `Reconstruction` | [`cloudcurve::reconstruct::reconstruct`] |
+//! | `pipe(points, normals=None, radius=None, seed=0)` → `Pipe` | [`cloudcurve::pipe::reconstruct_pipe`] |
+//! | `generate(shape, n, seed, ...)` → `Synthetic` | [`cloudcurve::generate`] |
+//! | `Curve` (evaluate, derivative, sample, project) | [`cloudcurve::bspline::BSpline`] |
+//! | `Reconstruction.to_json()`, `Pipe.to_json()` | [`cloudcurve::io::result_json`], [`cloudcurve::pipe::Pipe::to_json`] |
+
+pub mod convert;
+pub mod curve;
+pub mod errors;
+pub mod pipe;
+pub mod reconstruction;
+pub mod synthetic;
+
+use pyo3::prelude::*;
+
+/// Curve reconstruction from thick 2D/3D point clouds (In-Kwon Lee, CAGD 2000) and pipe
+/// surfaces, with NumPy arrays. The public names are re-exported by the ``cloudcurve``
+/// package.
+#[pymodule]
+fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(reconstruction::reconstruct, m)?)?;
+    m.add_function(wrap_pyfunction!(reconstruction::_reconstruct_defaults, m)?)?;
+    m.add_function(wrap_pyfunction!(pipe::pipe, m)?)?;
+    m.add_function(wrap_pyfunction!(synthetic::generate, m)?)?;
+    m.add_class::<curve::Curve>()?;
+    m.add_class::<reconstruction::PyReconstruction>()?;
+    m.add_class::<pipe::PyPipe>()?;
+    m.add_class::<synthetic::PySynthetic>()?;
+    errors::register(m)?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add(
+        "RESULT_VERSION",
+        cloudcurve::io::result_json::RESULT_VERSION,
+    )?;
+    Ok(())
+}

@@ -1,0 +1,472 @@
+//! `cloudcurve.reconstruct` and `cloudcurve.Reconstruction`: the curve pipeline (paper §2–§5).
+
+use crate::convert::{cloud, index_array, json_to_py, points_array, reals_array, Cloud};
+use crate::curve::Curve;
+use crate::errors::{invalid, library_error};
+use cloudcurve::io::result_json;
+use cloudcurve::mls::ThinParams;
+use cloudcurve::pipe::Pipe;
+use cloudcurve::reconstruct::{reconstruct as run_pipeline, ReconstructParams, Reconstruction};
+use cloudcurve::{Point, Real};
+use pyo3::exceptions::PyRuntimeError;
+use pyo3::prelude::*;
+use std::sync::Arc;
+
+/// A reconstruction of either dimension, or the spine of a pipe (kept inside its [`Pipe`], so
+/// `Pipe.spine` needs no copy).
+pub enum AnyRec {
+    /// A planar curve.
+    D2(Box<Reconstruction<2>>),
+    /// A space curve.
+    D3(Box<Reconstruction<3>>),
+    /// The spine of a pipe surface.
+    Spine(Arc<Pipe>),
+}
+
+/// Runs `$body` with `$r` bound to the `&Reconstruction<D>` inside an [`AnyRec`].
+macro_rules! with_rec {
+    ($rec:expr, $r:ident => $body:expr) => {
+        match $rec {
+            AnyRec::D2(b) => {
+                let $r: &Reconstruction<2> = b;
+                $body
+            }
+            AnyRec::D3(b) => {
+                let $r: &Reconstruction<3> = b;
+                $body
+            }
+            AnyRec::Spine(p) => {
+                let $r: &Reconstruction<3> = &p.spine;
+                $body
+            }
+        }
+    };
+}
+
+/// The result of :func:`reconstruct`: the fitted curve, every intermediate stage, the
+/// parameters used and the diagnostics.
+///
+/// Every array property returns a new NumPy array (a copy); the object itself is immutable.
+/// ``to_json()`` gives the ``cloudcurve-result`` document the command line writes.
+#[pyclass(frozen, module = "cloudcurve", name = "Reconstruction")]
+pub struct PyReconstruction {
+    pub(crate) rec: AnyRec,
+}
+
+/// `n` parameters evenly spaced over `[a, b]`, the last exactly `b`: where
+/// [`cloudcurve::bspline::BSpline::sample`] evaluates.
+fn sample_parameters(a: Real, b: Real, n: usize) -> Vec<Real> {
+    match n {
+        0 => Vec::new(),
+        1 => vec![a],
+        _ => (0..n)
+            .map(|i| {
+                if i + 1 == n {
+                    b
+                } else {
+                    a + (b - a) * i as Real / (n - 1) as Real
+                }
+            })
+            .collect(),
+    }
+}
+
+/// The dimension `D` of a reconstruction.
+fn dim_of<const D: usize>(_: &Reconstruction<D>) -> usize {
+    D
+}
+
+/// The result document as the command line writes it (pretty, trailing newline).
+fn json_text<const D: usize>(rec: &Reconstruction<D>, timings: bool) -> PyResult<String> {
+    let mut out = Vec::new();
+    result_json::write_json(rec, timings, &mut out)
+        .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
+    String::from_utf8(out).map_err(|e| PyRuntimeError::new_err(e.to_string()))
+}
+
+#[pymethods]
+impl PyReconstruction {
+    /// The dimension of the points (2 or 3).
+    #[getter]
+    fn dimension(&self) -> usize {
+        with_rec!(&self.rec, r => dim_of(r))
+    }
+
+    /// Number of input points.
+    #[getter]
+    fn input_points(&self) -> usize {
+        with_rec!(&self.rec, r => r.input_points)
+    }
+
+    /// Whether the curve is closed: detected by the ordering walk (§5) unless
+    /// ``closed=True``/``False`` was given.
+    #[getter]
+    fn closed(&self) -> bool {
+        with_rec!(&self.rec, r => r.closed)
+    }
+
+    /// The fitted B-spline (§5; Piegl & Tiller §9.4.1) as a :class:`Curve`.
+    #[getter]
+    fn curve(&self) -> Curve {
+        with_rec!(&self.rec, r => Curve::from(r.curve().clone()))
+    }
+
+    /// The curve's degree (``curve.degree``).
+    #[getter]
+    fn degree(&self) -> usize {
+        with_rec!(&self.rec, r => r.curve().degree())
+    }
+
+    /// The curve's knot vector (``curve.knots``), shape ``(n + degree + 1,)``.
+    #[getter]
+    fn knots<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
+        with_rec!(&self.rec, r => reals_array(py, r.curve().knots()))
+    }
+
+    /// The curve's stored control points (``curve.control_points``), shape ``(n, D)``;
+    /// wrapped for a closed curve (the last ``degree`` repeat the first).
+    #[getter]
+    fn control_points<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        with_rec!(&self.rec, r => points_array(py, r.curve().control_points()))
+    }
+
+    /// The curve evaluated at ``samples`` parameters evenly spaced over its domain (both
+    /// ends included; for a closed curve the last is the first), shape ``(samples, D)``.
+    #[getter]
+    fn samples<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        with_rec!(&self.rec, r => points_array(py, &r.samples))
+    }
+
+    /// The curve parameter of each of ``samples``, shape ``(samples,)``:
+    /// ``curve.evaluate(sample_parameters)`` reproduces ``samples``.
+    #[getter]
+    fn sample_parameters<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
+        with_rec!(&self.rec, r => {
+            let (a, b) = r.curve().domain();
+            reals_array(py, &sample_parameters(a, b, r.samples.len()))
+        })
+    }
+
+    /// The thin cloud after the MLS passes (§2–§4), one point per input point, in input
+    /// order, shape ``(N, D)``.
+    #[getter]
+    fn thin_points<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        with_rec!(&self.rec, r => points_array(py, &r.thinning.points))
+    }
+
+    /// The thin points the ordering walk visited, in curve order (§5, Fig. 11), shape
+    /// ``(M, D)``.
+    #[getter]
+    fn ordered_points<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        with_rec!(&self.rec, r => points_array(py, &r.ordering.points))
+    }
+
+    /// For each of ``ordered_points``, its index in the input (and in ``thin_points``),
+    /// int64, shape ``(M,)``.
+    #[getter]
+    fn ordered_indices<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
+        with_rec!(&self.rec, r => index_array(py, r.ordering.indices.iter().copied()))
+    }
+
+    /// The points the B-spline was fitted to, in curve order, shape ``(K, D)``: each the mean
+    /// of the thin points around one step of the ordering walk (§5).
+    #[getter]
+    fn fit_points<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        with_rec!(&self.rec, r => points_array(py, &r.ordering.fit_points))
+    }
+
+    /// Every parameter value used, automatic ones included, as a ``dict`` (the result's
+    /// ``"parameters"``): ``h0``, ``eps_h``, ``rho0``, ``h_max``, ``adaptive``,
+    /// ``neighbourhood``, ``weight``, ``tolerance``, ``max_passes``, ``min_neighbours``,
+    /// ``max_neighbours``, ``work_points``, ``h``, ``seed``, ``degree``, ``control_points``,
+    /// ``control_points_automatic``, ``fit_tolerance``, ``closed_requested``, ``samples``.
+    #[getter]
+    fn params<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        with_rec!(&self.rec, r => {
+            let v = serde_json::to_value(&r.params)
+                .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
+            json_to_py(py, &v)
+        })
+    }
+
+    /// The result's ``"diagnostics"`` as a ``dict``: ``passes`` (per MLS pass: points moved,
+    /// median and largest ``ε*``, median radius ``H``, points whose radius search was capped,
+    /// median neighbours), ``spacing``, ``half_thickness_estimate``, ``ordering`` (start,
+    /// ordered points, unvisited thin points, closed detected) and ``fit`` (control points,
+    /// max/RMS/mean error of the fit points, whether the tolerance was met).
+    #[getter]
+    fn diagnostics<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        with_rec!(&self.rec, r => json_to_py(py, &result_json::diagnostics(r)))
+    }
+
+    /// Wall time of each stage in milliseconds (``thinning``, ``ordering``, ``fit``,
+    /// ``diagnostics``); the only part of the result that differs between runs.
+    #[getter]
+    fn timings<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        with_rec!(&self.rec, r => {
+            let v = serde_json::to_value(r.timings)
+                .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
+            json_to_py(py, &v)
+        })
+    }
+
+    /// The ``cloudcurve-result`` JSON document (DESIGN §3), byte for byte what
+    /// ``cloudcurve reconstruct`` writes for the same points and parameters (pretty-printed,
+    /// with a trailing newline).
+    ///
+    /// Parameters
+    /// ----------
+    /// timings : bool
+    ///     Add ``"timings_ms"`` (as ``--timings`` does; the output then differs between runs).
+    #[pyo3(signature = (timings = false))]
+    fn to_json(&self, timings: bool) -> PyResult<String> {
+        with_rec!(&self.rec, r => json_text(r, timings))
+    }
+
+    /// A one-line summary: dimension, open/closed, points, degree, control points.
+    fn __repr__(&self) -> String {
+        with_rec!(&self.rec, r => format!(
+            "<cloudcurve.Reconstruction {}D {} curve: {} input points, {} ordered, degree {}, {} control points>",
+            self.dimension(),
+            if r.closed { "closed" } else { "open" },
+            r.input_points,
+            r.ordering.points.len(),
+            r.curve().degree(),
+            r.params.control_points,
+        ))
+    }
+}
+
+/// The pipeline parameters from the keyword arguments of [`reconstruct`], as the command
+/// line's `resolve.rs` maps its flags.
+#[allow(clippy::too_many_arguments)]
+fn params_from_keywords(
+    h0: Option<f64>,
+    eps_h: Option<f64>,
+    rho0: f64,
+    h_max: Option<f64>,
+    fixed_h: bool,
+    neighbourhood: &str,
+    weight: &str,
+    tolerance: Option<f64>,
+    passes: usize,
+    min_neighbours: usize,
+    max_neighbours: usize,
+    work_points: usize,
+    h: Option<f64>,
+    degree: usize,
+    control_points: Option<usize>,
+    fit_tolerance: Option<f64>,
+    closed: Option<bool>,
+    samples: usize,
+    seed: u64,
+) -> cloudcurve::Result<ReconstructParams> {
+    let thin = ThinParams {
+        h0,
+        eps_h,
+        rho0,
+        h_max,
+        adaptive: !fixed_h,
+        neighbourhood: neighbourhood.parse().map_err(|reason: String| {
+            invalid("neighbourhood", format!("{neighbourhood:?}"), reason)
+        })?,
+        weight: weight
+            .parse()
+            .map_err(|reason: String| invalid("weight", format!("{weight:?}"), reason))?,
+        tolerance,
+        max_passes: passes,
+        min_neighbours,
+        max_neighbours,
+        work_points,
+    };
+    Ok(ReconstructParams {
+        thin,
+        order_h: h,
+        seed,
+        degree,
+        control_points,
+        fit_tolerance,
+        closed,
+        samples,
+    })
+}
+
+/// The pipeline on `points`, without the GIL.
+fn run<const D: usize>(
+    py: Python<'_>,
+    points: Vec<Point<D>>,
+    params: &ReconstructParams,
+) -> PyResult<Reconstruction<D>> {
+    py.detach(|| run_pipeline(&points, params))
+        .map_err(|e| library_error(py, e))
+}
+
+/// Reconstructs a B-spline curve from an unorganized, thick 2D or 3D point cloud (In-Kwon
+/// Lee, *Curve reconstruction from unorganized points*, CAGD 17 (2000) 161–177).
+///
+/// The cloud is thinned by moving least squares with neighbourhoods along its Euclidean
+/// minimum spanning tree (§3, Algorithm 1) and a radius grown until the neighbourhood is
+/// elongated (§3, Algorithm 2; §4 in 3D), iterated (§3, Fig. 9); the thin cloud is ordered
+/// by a walk that detects closed curves (§5, Fig. 11) and a least-squares B-spline is fitted
+/// to it (§5; Piegl & Tiller §9.4.1). Every ``None`` is chosen from the cloud and reported in
+/// ``Reconstruction.params``. The keywords are the flags of ``cloudcurve reconstruct``, with
+/// the same defaults. The GIL is released during the computation; the same points and seed
+/// give the same result.
+///
+/// Parameters
+/// ----------
+/// points : array_like, shape (N, 2) or (N, 3)
+///     The cloud: anything ``numpy.asarray`` turns into numbers (lists, integer arrays,
+///     Fortran-ordered arrays).
+/// h0 : float, optional
+///     Initial MLS radius ``H₀`` (default: 0.4 × the median radius of a pilot run of
+///     Algorithm 2).
+/// eps_h : float, optional
+///     Increment ``ε_h`` of ``H`` in Algorithm 2 (default ``H₀ / 4``).
+/// rho0 : float
+///     Correlation threshold ``ρ₀`` in (0, 1): ``H`` grows while ``ρ < ρ₀``.
+/// h_max : float, optional
+///     Largest ``H`` (default 0.2 × the bounding-box diagonal).
+/// fixed_h : bool
+///     Use a fixed ``H = H₀`` instead of Algorithm 2 (the paper's Fig. 8(b)).
+/// neighbourhood : {"emst", "ball"}
+///     Neighbourhoods along the EMST (Algorithm 1) or plain balls (Fig. 5(a)).
+/// weight : {"cubic", "gaussian"}
+///     Weight function: cubic (eq. 5) or Gaussian (eq. 2).
+/// tolerance : float, optional
+///     ``ε*`` tolerance: a point moves in a pass while its error exceeds it (default 0.1 ×
+///     the median ``ε*`` of pass 1).
+/// passes : int
+///     Most thinning passes.
+/// min_neighbours : int
+///     Fewest neighbours before the correlation is trusted.
+/// max_neighbours : int
+///     A neighbourhood stops growing at this many points.
+/// work_points : int
+///     Larger clouds are thinned through an order-independent subsample of this many points.
+/// h : float, optional
+///     Ordering ball radius (§5; default: the median MLS radius of the last pass, at least
+///     3 × the point spacing).
+/// degree : int
+///     B-spline degree (the paper's 2).
+/// control_points : int, optional
+///     Number of control points (default: the fewest meeting ``fit_tolerance``).
+/// fit_tolerance : float, optional
+///     Largest RMS distance of the fit points from the curve when the number of control
+///     points is automatic (default: max(0.05 × estimated half-thickness, the fit points'
+///     roughness, the thin cloud's residual)).
+/// closed : bool or None
+///     Force a closed (``True``) or open (``False``) curve; ``None`` detects it.
+/// samples : int
+///     Number of curve samples in the result (≥ 2).
+/// seed : int
+///     Seed of every random choice (the ordering's start; 0 = the thin point furthest from
+///     the centroid).
+///
+/// Returns
+/// -------
+/// Reconstruction
+///
+/// Raises
+/// ------
+/// ValueError
+///     When ``points`` is not an ``(N, 2)`` or ``(N, 3)`` array of numbers.
+/// CloudcurveError
+///     (a ``ValueError``) for non-finite points, too few or coincident points, an
+///     out-of-range parameter, or a cloud that is not curve-like (noise, a filled region, a
+///     cloud in separate parts), with the message the command line prints.
+#[pyfunction]
+#[pyo3(
+    signature = (
+        points, *, h0 = None, eps_h = None, rho0 = 0.7, h_max = None, fixed_h = false,
+        neighbourhood = "emst".to_string(), weight = "cubic".to_string(), tolerance = None,
+        passes = 2, min_neighbours = 12, max_neighbours = 3000, work_points = 10000, h = None,
+        degree = 2, control_points = None, fit_tolerance = None, closed = None, samples = 1000,
+        seed = 0
+    ),
+    text_signature = "(points, *, h0=None, eps_h=None, rho0=0.7, h_max=None, fixed_h=False, \
+        neighbourhood='emst', weight='cubic', tolerance=None, passes=2, min_neighbours=12, \
+        max_neighbours=3000, work_points=10000, h=None, degree=2, control_points=None, \
+        fit_tolerance=None, closed=None, samples=1000, seed=0)"
+)]
+pub fn reconstruct(
+    py: Python<'_>,
+    points: &Bound<'_, PyAny>,
+    h0: Option<f64>,
+    eps_h: Option<f64>,
+    rho0: f64,
+    h_max: Option<f64>,
+    fixed_h: bool,
+    neighbourhood: String,
+    weight: String,
+    tolerance: Option<f64>,
+    passes: usize,
+    min_neighbours: usize,
+    max_neighbours: usize,
+    work_points: usize,
+    h: Option<f64>,
+    degree: usize,
+    control_points: Option<usize>,
+    fit_tolerance: Option<f64>,
+    closed: Option<bool>,
+    samples: usize,
+    seed: u64,
+) -> PyResult<PyReconstruction> {
+    let params = params_from_keywords(
+        h0,
+        eps_h,
+        rho0,
+        h_max,
+        fixed_h,
+        &neighbourhood,
+        &weight,
+        tolerance,
+        passes,
+        min_neighbours,
+        max_neighbours,
+        work_points,
+        h,
+        degree,
+        control_points,
+        fit_tolerance,
+        closed,
+        samples,
+        seed,
+    )
+    .map_err(|e| library_error(py, e))?;
+    let rec = match cloud(points, "points")? {
+        Cloud::D2(pts) => AnyRec::D2(Box::new(run(py, pts, &params)?)),
+        Cloud::D3(pts) => AnyRec::D3(Box::new(run(py, pts, &params)?)),
+    };
+    Ok(PyReconstruction { rec })
+}
+
+/// The library's defaults of every keyword of :func:`reconstruct` that has a fixed default,
+/// as a ``dict`` (``ReconstructParams::default()``); the tests check the signature against it.
+#[pyfunction]
+pub fn _reconstruct_defaults<'py>(py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+    let p = ReconstructParams::default();
+    let t = &p.thin;
+    let v = serde_json::json!({
+        "h0": t.h0,
+        "eps_h": t.eps_h,
+        "rho0": t.rho0,
+        "h_max": t.h_max,
+        "fixed_h": !t.adaptive,
+        "neighbourhood": t.neighbourhood.name(),
+        "weight": t.weight.name(),
+        "tolerance": t.tolerance,
+        "passes": t.max_passes,
+        "min_neighbours": t.min_neighbours,
+        "max_neighbours": t.max_neighbours,
+        "work_points": t.work_points,
+        "h": p.order_h,
+        "degree": p.degree,
+        "control_points": p.control_points,
+        "fit_tolerance": p.fit_tolerance,
+        "closed": p.closed,
+        "samples": p.samples,
+        "seed": p.seed,
+    });
+    json_to_py(py, &v)
+}
