@@ -83,8 +83,10 @@ pub struct ResolvedParams {
     pub reject_outliers: bool,
     /// `k` of the outlier density test.
     pub outlier_k: usize,
-    /// Factor of the outlier density test.
+    /// Link factor of the outlier density test.
     pub outlier_factor: Real,
+    /// Local factor of the outlier density test.
+    pub outlier_local_factor: Real,
 }
 
 /// Wall time of each stage, in milliseconds.
@@ -570,6 +572,7 @@ pub fn reconstruct_with<const D: usize>(
             reject_outliers: params.outliers.enabled,
             outlier_k: params.outliers.k,
             outlier_factor: params.outliers.factor,
+            outlier_local_factor: params.outliers.local_factor,
             thin: thinning.params,
             h,
             seed: params.seed,
