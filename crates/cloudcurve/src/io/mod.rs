@@ -17,8 +17,9 @@
 //!
 //! # Output
 //! [`write_atomic`] writes any file through a temporary file and a rename, so a reader never
-//! sees a half-written file. The `write_*` functions format points and polylines as XYZ,
-//! PLY, OBJ and CSV into any [`std::io::Write`]:
+//! sees a half-written file ([`write_files_atomic`]: several files, all or none). The
+//! `write_*` functions format points and polylines as XYZ, PLY, OBJ and CSV into any
+//! [`std::io::Write`]:
 //!
 //! ```no_run
 //! use cloudcurve::io::{write_atomic, write_polyline_ply};
@@ -26,12 +27,40 @@
 //! write_atomic("curve.ply".as_ref(), |w| write_polyline_ply(w, &polyline, false, "cloudcurve"))?;
 //! # Ok::<(), cloudcurve::Error>(())
 //! ```
+//!
+//! # CAD curves
+//! [`write_dxf`] (DXF R2000 `SPLINE`), [`write_iges`] (IGES 5.3 entity 126) and
+//! [`write_step`] (STEP AP214 `B_SPLINE_CURVE_WITH_KNOTS`) write a [`BSpline`] with its
+//! degree, knots and control points at full precision; [`CurveFormat`] picks one by
+//! extension. All three write the curve's [`clamped_form`], so that a closed (periodic)
+//! curve is evaluated by every reader exactly as [`BSpline::evaluate`] does:
+//!
+//! ```no_run
+//! use cloudcurve::bspline::{fit, FitParams};
+//! use cloudcurve::io::{write_atomic, CadHeader, CurveFormat};
+//! let points: Vec<[f64; 3]> = (0..100).map(|i| {
+//!     let a = i as f64 * 0.1;
+//!     [a.cos(), a.sin(), 0.1 * a]
+//! }).collect();
+//! let curve = fit(&points, &FitParams::default())?.curve;
+//! let path = std::path::Path::new("helix.igs");
+//! let format = CurveFormat::from_path(path)?;
+//! write_atomic(path, |w| format.write(w, &curve, &CadHeader::new("helix.igs")))?;
+//! # Ok::<(), cloudcurve::Error>(())
+//! ```
+//!
+//! [`BSpline`]: crate::bspline::BSpline
+//! [`BSpline::evaluate`]: crate::bspline::BSpline::evaluate
 
 mod atomic_write;
+mod cad;
+mod dxf;
 mod error;
+mod iges;
 mod lines;
 mod ply;
 pub mod result_json;
+mod step;
 mod write;
 mod xyz;
 
@@ -42,7 +71,11 @@ use std::path::Path;
 use crate::point::{points_from_flat, Point, Real};
 
 pub use atomic_write::{write_atomic, write_files_atomic};
+pub use cad::{clamped_form, CadHeader, CurveFormat, CURVE_EXTENSIONS};
+pub use dxf::write_dxf;
 pub use error::{ReadError, ReadErrorKind};
+pub use iges::write_iges;
+pub use step::write_step;
 pub use write::{
     write_points_ply, write_points_xyz, write_polyline_obj, write_polyline_ply, write_samples_csv,
 };
