@@ -94,26 +94,33 @@ impl<const D: usize> BSpline<D> {
     /// closed curve the last point is the first, exactly). `n = 1` gives the start point and
     /// `n = 0` nothing.
     pub fn sample(&self, n: usize) -> Vec<Point<D>> {
+        let mut out: Vec<Point<D>> = self
+            .sample_parameters(n)
+            .into_iter()
+            .map(|u| self.evaluate(u))
+            .collect();
+        if self.closed && n > 1 {
+            out[n - 1] = out[0];
+        }
+        out
+    }
+
+    /// The parameters at which [`BSpline::sample`] evaluates `n` points: `t_p + (t_n − t_p)·i /
+    /// (n − 1)` for `i < n − 1` and exactly `t_n` for the last; `[t_p]` for `n = 1`.
+    pub fn sample_parameters(&self, n: usize) -> Vec<Real> {
         let (a, b) = self.domain();
         match n {
             0 => Vec::new(),
-            1 => vec![self.evaluate(a)],
-            _ => {
-                let mut out: Vec<Point<D>> = (0..n)
-                    .map(|i| {
-                        let u = if i + 1 == n {
-                            b
-                        } else {
-                            a + (b - a) * i as Real / (n - 1) as Real
-                        };
-                        self.evaluate(u)
-                    })
-                    .collect();
-                if self.closed {
-                    out[n - 1] = out[0];
-                }
-                out
-            }
+            1 => vec![a],
+            _ => (0..n)
+                .map(|i| {
+                    if i + 1 == n {
+                        b
+                    } else {
+                        a + (b - a) * i as Real / (n - 1) as Real
+                    }
+                })
+                .collect(),
         }
     }
 
@@ -421,6 +428,22 @@ mod tests {
         assert_eq!(c.sample(1).len(), 1);
         let cl = closed_quadratic().sample(7);
         assert_eq!(cl[0], cl[6]);
+    }
+
+    #[test]
+    fn sample_parameters_are_where_sample_evaluates() {
+        let mut rng = Rng::new(7);
+        let c = random_open(&mut rng, 3, 9);
+        let (a, b) = c.domain();
+        let u = c.sample_parameters(13);
+        assert_eq!((u.len(), u[0], u[12]), (13, a, b));
+        assert!(u.windows(2).all(|w| w[0] < w[1]));
+        let s = c.sample(13);
+        for (p, &t) in s.iter().zip(&u) {
+            assert_eq!(*p, c.evaluate(t));
+        }
+        assert_eq!(c.sample_parameters(1), [a]);
+        assert!(c.sample_parameters(0).is_empty());
     }
 
     #[test]
