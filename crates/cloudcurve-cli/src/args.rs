@@ -25,6 +25,7 @@ pub enum Command {
         after_help = "EXAMPLES:\n  \
         cloudcurve reconstruct data/spiral.xyz -o out/spiral.json --svg out/spiral.svg\n  \
         cloudcurve reconstruct scan.ply -o scan.json --rho0 0.8 --control-points 40\n  \
+        cloudcurve reconstruct scan.xyz -o scan.json --cad scan.dxf --cad scan.igs --cad scan.step\n  \
         cat cloud.csv | cloudcurve reconstruct - -o result.json --fixed-h --h0 1.0"
     )]
     Reconstruct(Box<ReconstructArgs>),
@@ -42,7 +43,8 @@ pub enum Command {
     #[command(after_help = "EXAMPLES:\n  \
         cloudcurve generate pipe --spine helix -n 1000 --radius 0.5 -o pipe.xyz\n  \
         cloudcurve pipe pipe.xyz -o pipe.json --svg pipe.svg --mesh pipe.stl\n  \
-        cloudcurve pipe scan.ply -o scan.json --radius 2.5 --mesh scan.obj --segments 48\n\n\
+        cloudcurve pipe scan.ply -o scan.json --radius 2.5 --mesh scan.obj --segments 48\n  \
+        cloudcurve pipe pipe.xyz -o pipe.json --cad spine.igs --cad spine.step\n\n\
         INPUT: 6 columns x y z nx ny nz (or PLY with nx ny nz); normals may point in or out,\n  \
         with any mix of signs. Without normals they are estimated by local PCA.")]
     Pipe(PipeArgs),
@@ -62,15 +64,22 @@ pub struct ReconstructArgs {
     /// Also write the thin cloud as PLY.
     #[arg(long, value_name = "FILE.ply")]
     pub thin_ply: Option<PathBuf>,
-    /// Also write the sampled curve as a PLY polyline.
+    /// Also write the sampled curve as a PLY polyline (vertices and edges).
     #[arg(long, value_name = "FILE.ply")]
     pub curve_ply: Option<PathBuf>,
-    /// Also write the sampled curve as an OBJ polyline.
+    /// Also write the sampled curve as an OBJ polyline (one `l` element).
     #[arg(long, value_name = "FILE.obj")]
     pub curve_obj: Option<PathBuf>,
-    /// Also write the curve samples as CSV (with their parameters).
+    /// Also write the curve samples as CSV (x,y[,z],u: with their curve parameters).
     #[arg(long, value_name = "FILE.csv")]
     pub samples_csv: Option<PathBuf>,
+    /// Also write the input cloud as PLY (z = 0 for 2D input).
+    #[arg(long, value_name = "FILE.ply")]
+    pub points_ply: Option<PathBuf>,
+    /// Also write the fitted B-spline for CAD, format by extension: .dxf (DXF R2000 SPLINE),
+    /// .igs/.iges (IGES entity 126), .step/.stp (STEP AP214); repeat for several files.
+    #[arg(long, value_name = "FILE.dxf|igs|step")]
+    pub cad: Vec<PathBuf>,
     /// Refuse input files with more points than this (a guard against absurd inputs).
     #[arg(long, value_name = "N", default_value_t = cloudcurve::io::DEFAULT_MAX_POINTS)]
     pub max_points: usize,
@@ -196,9 +205,14 @@ pub struct PipeArgs {
     /// Also write an SVG figure like Fig. 17(c)–(e): translated points, thin cloud, spine.
     #[arg(long, value_name = "FIG.svg")]
     pub svg: Option<PathBuf>,
-    /// Also write the rebuilt pipe as a mesh: .obj, .ply or .stl (binary).
+    /// Also write the rebuilt pipe as a mesh: .obj, .ply or .stl (binary); repeat for
+    /// several files.
     #[arg(long, value_name = "PIPE.obj|ply|stl")]
-    pub mesh: Option<PathBuf>,
+    pub mesh: Vec<PathBuf>,
+    /// Also write the spine B-spline for CAD, format by extension: .dxf (DXF R2000 SPLINE),
+    /// .igs/.iges (IGES entity 126), .step/.stp (STEP AP214); repeat for several files.
+    #[arg(long, value_name = "FILE.dxf|igs|step")]
+    pub cad: Vec<PathBuf>,
     /// The pipe radius [default: estimated from the normals and the spine].
     #[arg(long)]
     pub radius: Option<f64>,

@@ -386,3 +386,267 @@ fn threads_flag_changes_nothing_in_the_output_and_zero_is_refused() {
     assert!(stderr(&o).contains("--threads"));
     assert!(!d.path("z.json").exists());
 }
+
+/// The numbers of a CSV data row.
+fn csv_row(line: &str) -> Vec<f64> {
+    line.split(',').map(|x| x.parse().unwrap()).collect()
+}
+
+#[test]
+fn reconstruct_writes_cad_files_input_points_and_samples_with_parameters() {
+    let d = Dir::new("exports");
+    let input = sample_cloud();
+    let o = cloudcurve(
+        &[
+            "reconstruct",
+            input.to_str().unwrap(),
+            "-o",
+            "out.json",
+            "--cad",
+            "c.dxf",
+            "--cad",
+            "c.IGS",
+            "--cad",
+            "c.stp",
+            "--points-ply",
+            "in.ply",
+            "--samples-csv",
+            "s.csv",
+            "--curve-ply",
+            "c.ply",
+            "--curve-obj",
+            "c.obj",
+            "-q",
+        ],
+        &d.0,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.path("out.json")).unwrap()).unwrap();
+    let dxf = std::fs::read_to_string(d.path("c.dxf")).unwrap();
+    assert!(dxf.contains("\nAC1015\n") && dxf.contains("\nSPLINE\n") && dxf.ends_with("EOF\n"));
+    let iges = std::fs::read_to_string(d.path("c.IGS")).unwrap();
+    assert!(iges.lines().all(|l| l.len() == 80));
+    assert!(iges.contains("5Hc.IGS,"), "the file names itself");
+    assert!(iges.lines().any(|l| l.starts_with("126,")));
+    let step = std::fs::read_to_string(d.path("c.stp")).unwrap();
+    assert!(step.starts_with("ISO-10303-21;") && step.contains("B_SPLINE_CURVE_WITH_KNOTS"));
+
+    let ply = std::fs::read_to_string(d.path("in.ply")).unwrap();
+    assert!(ply.contains("element vertex 1000\n"));
+    let first_input = std::fs::read_to_string(&input).unwrap();
+    let first_input = first_input
+        .lines()
+        .find(|l| !l.starts_with('#') && !l.trim().is_empty())
+        .unwrap();
+    let first_ply = ply
+        .split("end_header\n")
+        .nth(1)
+        .unwrap()
+        .lines()
+        .next()
+        .unwrap();
+    let numbers = |l: &str| -> Vec<f64> {
+        l.split([' ', ',', '\t'])
+            .filter(|x| !x.is_empty())
+            .map(|x| x.parse().unwrap())
+            .collect()
+    };
+    assert_eq!(numbers(first_ply)[..2], numbers(first_input)[..2]);
+
+    let csv = std::fs::read_to_string(d.path("s.csv")).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(lines.next(), Some("x,y,u"));
+    let rows: Vec<Vec<f64>> = lines.map(csv_row).collect();
+    let samples = v["samples"].as_array().unwrap();
+    assert_eq!(rows.len(), samples.len());
+    let domain = v["curve"]["domain"].as_array().unwrap();
+    assert_eq!(rows[0][2], domain[0].as_f64().unwrap());
+    assert_eq!(rows[rows.len() - 1][2], domain[1].as_f64().unwrap());
+    assert!(rows.windows(2).all(|w| w[0][2] < w[1][2]));
+    assert_eq!(rows[1][0], samples[1][0].as_f64().unwrap());
+
+    // The spiral is open: n vertices, n − 1 edges, one `l` line through all of them.
+    let n = samples.len();
+    let ply = std::fs::read_to_string(d.path("c.ply")).unwrap();
+    assert!(ply.contains(&format!("element vertex {n}\n")));
+    assert!(ply.contains(&format!("element edge {}\n", n - 1)));
+    let obj = std::fs::read_to_string(d.path("c.obj")).unwrap();
+    let l = obj.lines().find(|l| l.starts_with("l ")).unwrap();
+    assert_eq!(l.split(' ').count(), n + 1);
+}
+
+#[test]
+fn closed_curve_polylines_do_not_repeat_the_first_point() {
+    let d = Dir::new("closed-polyline");
+    let o = cloudcurve(
+        &[
+            "generate", "ellipse", "-n", "1500", "--seed", "4", "-o", "e.xyz",
+        ],
+        &d.0,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = cloudcurve(
+        &[
+            "reconstruct",
+            "e.xyz",
+            "-o",
+            "e.json",
+            "--samples",
+            "500",
+            "--curve-ply",
+            "e.ply",
+            "--curve-obj",
+            "e.obj",
+            "-q",
+        ],
+        &d.0,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let ply = std::fs::read_to_string(d.path("e.ply")).unwrap();
+    assert!(ply.contains("element vertex 499\nproperty"));
+    assert!(ply.contains("element edge 499\n") && ply.ends_with("\n497 498\n498 0\n"));
+    let obj = std::fs::read_to_string(d.path("e.obj")).unwrap();
+    assert_eq!(obj.lines().filter(|l| l.starts_with("v ")).count(), 499);
+    assert!(obj.trim_end().ends_with(" 498 499 1"));
+}
+
+#[test]
+fn unknown_cad_extension_exits_2_names_the_parameter_and_writes_nothing() {
+    let d = Dir::new("cad-bad");
+    let input = sample_cloud();
+    let o = cloudcurve(
+        &[
+            "reconstruct",
+            input.to_str().unwrap(),
+            "-o",
+            "out.json",
+            "--cad",
+            "ok.dxf",
+            "--cad",
+            "curve.3dm",
+        ],
+        &d.0,
+    );
+    assert_eq!(o.status.code(), Some(2));
+    let e = stderr(&o);
+    assert!(
+        e.contains("cad") && e.contains("curve.3dm") && e.contains(".igs"),
+        "{e}"
+    );
+    assert!(!d.path("out.json").exists() && !d.path("ok.dxf").exists());
+    // A CAD file that cannot be written leaves none of the other outputs either.
+    let o = cloudcurve(
+        &[
+            "reconstruct",
+            input.to_str().unwrap(),
+            "-o",
+            "out.json",
+            "--cad",
+            "ok.dxf",
+            "--cad",
+            "missing/c.igs",
+            "-q",
+        ],
+        &d.0,
+    );
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("missing"), "{}", stderr(&o));
+    assert!(!d.path("out.json").exists() && !d.path("ok.dxf").exists());
+    let o = cloudcurve(
+        &["pipe", "p.xyz", "-o", "p.json", "--cad", "spine.obj"],
+        &d.0,
+    );
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("parameter cad"), "{}", stderr(&o));
+}
+
+#[test]
+fn cad_files_are_byte_identical_and_dated_by_source_date_epoch() {
+    let d = Dir::new("cad-determinism");
+    let input = sample_cloud();
+    for (dir, epoch) in [("a", None), ("b", None), ("c", Some("1798761599"))] {
+        std::fs::create_dir_all(d.path(dir)).unwrap();
+        let mut cmd = Command::new(env!("CARGO_BIN_EXE_cloudcurve"));
+        cmd.args([
+            "reconstruct",
+            input.to_str().unwrap(),
+            "-o",
+            "r.json",
+            "--cad",
+            "c.igs",
+            "--cad",
+            "c.step",
+            "--cad",
+            "c.dxf",
+            "-q",
+        ])
+        .current_dir(d.path(dir))
+        .env_remove("SOURCE_DATE_EPOCH");
+        if let Some(e) = epoch {
+            cmd.env("SOURCE_DATE_EPOCH", e);
+        }
+        let o = cmd.output().unwrap();
+        assert!(o.status.success(), "{}", stderr(&o));
+    }
+    for f in ["c.igs", "c.step", "c.dxf"] {
+        let a = std::fs::read(d.path(&format!("a/{f}"))).unwrap();
+        assert_eq!(a, std::fs::read(d.path(&format!("b/{f}"))).unwrap(), "{f}");
+    }
+    let igs = std::fs::read_to_string(d.path("a/c.igs")).unwrap();
+    assert!(igs.contains("15H19700101.000000"));
+    let igs = std::fs::read_to_string(d.path("c/c.igs")).unwrap();
+    assert!(igs.contains("15H20261231.235959"));
+    let step = std::fs::read_to_string(d.path("c/c.step")).unwrap();
+    assert!(step.contains("'2026-12-31T23:59:59'"));
+}
+
+#[test]
+fn pipe_writes_the_spine_for_cad_and_several_meshes_at_once() {
+    let d = Dir::new("pipe-cad");
+    let o = cloudcurve(
+        &[
+            "generate", "pipe", "--spine", "helix", "-n", "1000", "--radius", "0.4", "-o", "p.xyz",
+        ],
+        &d.0,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = cloudcurve(
+        &[
+            "pipe",
+            "p.xyz",
+            "-o",
+            "p.json",
+            "--cad",
+            "spine.dxf",
+            "--cad",
+            "spine.iges",
+            "--mesh",
+            "m.obj",
+            "--mesh",
+            "m.stl",
+            "-q",
+        ],
+        &d.0,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.path("p.json")).unwrap()).unwrap();
+    let n = v["spine"]["curve"]["control_points"]
+        .as_array()
+        .unwrap()
+        .len();
+    let iges = std::fs::read_to_string(d.path("spine.iges")).unwrap();
+    let p = iges.lines().find(|l| l.starts_with("126,")).unwrap();
+    let fields: Vec<&str> = p.split(',').collect();
+    assert_eq!(fields[1].parse::<usize>().unwrap() + 1, n);
+    let dxf = std::fs::read_to_string(d.path("spine.dxf")).unwrap();
+    assert!(dxf.contains(&format!(" 73\n{n}\n")));
+    let obj = std::fs::read_to_string(d.path("m.obj")).unwrap();
+    let faces = obj.lines().filter(|l| l.starts_with("f ")).count();
+    let stl = std::fs::read(d.path("m.stl")).unwrap();
+    assert_eq!(
+        u32::from_le_bytes(stl[80..84].try_into().unwrap()) as usize,
+        faces
+    );
+}

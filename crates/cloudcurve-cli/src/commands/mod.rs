@@ -5,7 +5,9 @@ pub mod pipe;
 pub mod reconstruct;
 
 use anyhow::Result;
-use std::path::PathBuf;
+use cloudcurve::bspline::BSpline;
+use cloudcurve::io::{CadHeader, CurveFormat};
+use std::path::{Path, PathBuf};
 
 /// Writes every output of a run atomically and all-or-nothing: when one cannot be written,
 /// none is ([`cloudcurve::io::write_files_atomic`]); the
@@ -22,4 +24,55 @@ pub fn about_input(err: cloudcurve::Error, source_name: &str) -> anyhow::Error {
         cloudcurve::Error::InvalidParameter { .. } => err.into(),
         err => anyhow::Error::new(err).context(source_name.to_owned()),
     }
+}
+
+/// The format of every `--cad` path, checked before any work is done.
+pub fn cad_formats(paths: &[PathBuf]) -> Result<Vec<(PathBuf, CurveFormat)>> {
+    paths
+        .iter()
+        .map(|p| Ok((p.clone(), CurveFormat::from_path(p)?)))
+        .collect()
+}
+
+/// Renders `curve` in each `--cad` format into `outputs`. The files name themselves and
+/// say what they hold; their date is `SOURCE_DATE_EPOCH` when that is set (seconds since
+/// 1970, the reproducible-builds convention), else the epoch itself, so that the same input
+/// gives the same bytes.
+pub fn push_cad_outputs<const D: usize>(
+    outputs: &mut Vec<(PathBuf, Vec<u8>)>,
+    cad: &[(PathBuf, CurveFormat)],
+    curve: &BSpline<D>,
+    description: &str,
+) -> Result<()> {
+    let timestamp = std::env::var("SOURCE_DATE_EPOCH")
+        .ok()
+        .and_then(|s| s.trim().parse::<i64>().ok());
+    for (path, format) in cad {
+        let name = path
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        let header = CadHeader::new(&name)
+            .with_description(description)
+            .with_timestamp(timestamp);
+        let mut bytes = Vec::new();
+        format.write(&mut bytes, curve, &header)?;
+        outputs.push((path.clone(), bytes));
+    }
+    Ok(())
+}
+
+/// What a CAD file's header says it holds, without commas (IGES would need to replace
+/// them): `"cloudcurve 0.1.0: open 2D B-spline of degree 2 with 12 control points from
+/// scan.xyz"`.
+pub fn cad_description<const D: usize>(what: &str, curve: &BSpline<D>, input: &Path) -> String {
+    format!(
+        "cloudcurve {}: {} {} {what} of degree {} with {} control points from {}",
+        env!("CARGO_PKG_VERSION"),
+        if curve.is_closed() { "closed" } else { "open" },
+        if D == 2 { "2D" } else { "3D" },
+        curve.degree(),
+        curve.control_points().len(),
+        input.display()
+    )
 }

@@ -1,6 +1,6 @@
 //! `cloudcurve pipe`: pipe-surface reconstruction (paper §6).
 
-use super::{about_input, write_files};
+use super::{about_input, cad_description, cad_formats, push_cad_outputs, write_files};
 use crate::args::PipeArgs;
 use anyhow::{bail, Result};
 use cloudcurve::io;
@@ -10,7 +10,12 @@ use std::path::PathBuf;
 /// Runs the command.
 pub fn run(a: &PipeArgs) -> Result<()> {
     // Check the mesh extension before the (long) reconstruction.
-    let mesh_format = a.mesh.as_deref().map(MeshFormat::from_path).transpose()?;
+    let meshes = a
+        .mesh
+        .iter()
+        .map(|p| Ok((p.clone(), MeshFormat::from_path(p)?)))
+        .collect::<Result<Vec<_>>>()?;
+    let cad = cad_formats(&a.cad)?;
     let options = io::ReadOptions::default().with_max_points(a.max_points);
     let table = io::read_points_with(&a.input, &options)?;
     if table.dimension != 3 {
@@ -37,7 +42,7 @@ pub fn run(a: &PipeArgs) -> Result<()> {
         outputs.push((path.clone(), svg.into_bytes()));
     }
     let mut triangles = 0;
-    if let (Some(path), Some(format)) = (&a.mesh, mesh_format) {
+    if !meshes.is_empty() {
         let mesh = pipe.mesh(a.segments)?;
         triangles = mesh.triangles.len();
         let comment = format!(
@@ -45,10 +50,15 @@ pub fn run(a: &PipeArgs) -> Result<()> {
             env!("CARGO_PKG_VERSION"),
             pipe.radius.value
         );
-        let mut b = Vec::new();
-        mesh.write(&mut b, format, &comment)?;
-        outputs.push((path.clone(), b));
+        for (path, format) in &meshes {
+            let mut b = Vec::new();
+            mesh.write(&mut b, *format, &comment)?;
+            outputs.push((path.clone(), b));
+        }
     }
+    let spine = pipe.spine.curve();
+    let description = cad_description("pipe spine B-spline", spine, &a.input);
+    push_cad_outputs(&mut outputs, &cad, spine, &description)?;
     write_files(&outputs)?;
     if !a.quiet {
         eprintln!(

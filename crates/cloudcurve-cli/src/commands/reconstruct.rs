@@ -1,16 +1,18 @@
 //! `cloudcurve reconstruct`.
 
-use super::{about_input, write_files};
+use super::{about_input, cad_description, cad_formats, push_cad_outputs, write_files};
 use crate::args::ReconstructArgs;
 use crate::resolve::reconstruct_params;
 use anyhow::{bail, Result};
-use cloudcurve::io::{self, result_json};
+use cloudcurve::io::{self, result_json, CurveFormat};
 use cloudcurve::reconstruct::{reconstruct_with, Reconstruction};
 use std::path::PathBuf;
 
 /// Runs the command.
 pub fn run(a: &ReconstructArgs) -> Result<()> {
     let params = reconstruct_params(a)?;
+    // Check the CAD extensions before the (long) reconstruction.
+    let cad = cad_formats(&a.cad)?;
     let options = io::ReadOptions::default().with_max_points(a.max_points);
     let table = io::read_points_with(&a.input, &options)?;
     let bars = crate::progress::Bars::new(a.quiet);
@@ -19,13 +21,13 @@ pub fn run(a: &ReconstructArgs) -> Result<()> {
             let pts = table.points::<2>();
             let rec = reconstruct_with(&pts, &params, &bars)
                 .map_err(|e| about_input(e, &table.source_name))?;
-            finish(a, &pts, rec)
+            finish(a, &cad, &pts, rec)
         }
         3 => {
             let pts = table.points::<3>();
             let rec = reconstruct_with(&pts, &params, &bars)
                 .map_err(|e| about_input(e, &table.source_name))?;
-            finish(a, &pts, rec)
+            finish(a, &cad, &pts, rec)
         }
         d => bail!(
             "{}: {d}-dimensional points are not supported",
@@ -36,6 +38,7 @@ pub fn run(a: &ReconstructArgs) -> Result<()> {
 
 fn finish<const D: usize>(
     a: &ReconstructArgs,
+    cad: &[(PathBuf, CurveFormat)],
     input: &[[f64; D]],
     rec: Reconstruction<D>,
 ) -> Result<()> {
@@ -54,21 +57,35 @@ fn finish<const D: usize>(
         io::write_points_ply(&mut b, &rec.thinning.points, &comment)?;
         outputs.push((path.clone(), b));
     }
+    // A closed curve's last sample repeats the first: the polylines close with an edge back
+    // to the first point instead of a zero-length edge.
+    let polyline = match rec.samples.split_last() {
+        Some((_, rest)) if rec.closed => rest,
+        _ => &rec.samples[..],
+    };
     if let Some(path) = &a.curve_ply {
         let mut b = Vec::new();
-        io::write_polyline_ply(&mut b, &rec.samples, rec.closed, &comment)?;
+        io::write_polyline_ply(&mut b, polyline, rec.closed, &comment)?;
         outputs.push((path.clone(), b));
     }
     if let Some(path) = &a.curve_obj {
         let mut b = Vec::new();
-        io::write_polyline_obj(&mut b, &rec.samples, rec.closed, &comment)?;
+        io::write_polyline_obj(&mut b, polyline, rec.closed, &comment)?;
         outputs.push((path.clone(), b));
     }
     if let Some(path) = &a.samples_csv {
+        let u = rec.curve().sample_parameters(rec.samples.len());
         let mut b = Vec::new();
-        io::write_samples_csv(&mut b, &rec.samples, None)?;
+        io::write_samples_csv(&mut b, &rec.samples, Some(&u))?;
         outputs.push((path.clone(), b));
     }
+    if let Some(path) = &a.points_ply {
+        let mut b = Vec::new();
+        io::write_points_ply(&mut b, input, &comment)?;
+        outputs.push((path.clone(), b));
+    }
+    let description = cad_description("B-spline", rec.curve(), &a.input);
+    push_cad_outputs(&mut outputs, cad, rec.curve(), &description)?;
     write_files(&outputs)?;
     if !a.quiet {
         let last = rec.thinning.passes.last();
