@@ -39,7 +39,7 @@
 //! - [`generate`], [`metrics`]: seeded synthetic clouds with known centre curves, and how a
 //!   fit is judged against them.
 //! - [`io`] (feature `io`, default): XYZ/CSV/PLY readers, the `cloudcurve-result` JSON,
-//!   PLY/OBJ/CSV writers, atomic file output. [`plot`] (feature `plot`, default): SVG figures.
+//!   PLY/OBJ/CSV writers, DXF/IGES/STEP writers of a B-spline, atomic file output. [`plot`] (feature `plot`, default): SVG figures.
 //!
 //! Feature `test-utils` exposes the brute-force oracles (EMST by Prim) to other crates' tests.
 //!
