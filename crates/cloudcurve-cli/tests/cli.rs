@@ -599,6 +599,21 @@ fn cad_files_are_byte_identical_and_dated_by_source_date_epoch() {
     assert!(igs.contains("15H20261231.235959"));
     let step = std::fs::read_to_string(d.path("c/c.step")).unwrap();
     assert!(step.contains("'2026-12-31T23:59:59'"));
+    let o = Command::new(env!("CARGO_BIN_EXE_cloudcurve"))
+        .args([
+            "reconstruct",
+            input.to_str().unwrap(),
+            "-o",
+            "r.json",
+            "--cad",
+            "c.igs",
+        ])
+        .current_dir(d.path("a"))
+        .env("SOURCE_DATE_EPOCH", "yesterday")
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("SOURCE_DATE_EPOCH"), "{}", stderr(&o));
 }
 
 #[test]

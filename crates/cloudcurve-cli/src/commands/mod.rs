@@ -36,17 +36,20 @@ pub fn cad_formats(paths: &[PathBuf]) -> Result<Vec<(PathBuf, CurveFormat)>> {
 
 /// Renders `curve` in each `--cad` format into `outputs`. The files name themselves and
 /// say what they hold; their date is `SOURCE_DATE_EPOCH` when that is set (seconds since
-/// 1970, the reproducible-builds convention), else the epoch itself, so that the same input
-/// gives the same bytes.
+/// 1970, the reproducible-builds convention; another value is an error), else the epoch
+/// itself, so that the same input gives the same bytes.
 pub fn push_cad_outputs<const D: usize>(
     outputs: &mut Vec<(PathBuf, Vec<u8>)>,
     cad: &[(PathBuf, CurveFormat)],
     curve: &BSpline<D>,
     description: &str,
 ) -> Result<()> {
-    let timestamp = std::env::var("SOURCE_DATE_EPOCH")
-        .ok()
-        .and_then(|s| s.trim().parse::<i64>().ok());
+    let timestamp = match std::env::var("SOURCE_DATE_EPOCH") {
+        Ok(s) => Some(s.trim().parse::<i64>().map_err(|_| {
+            anyhow::anyhow!("SOURCE_DATE_EPOCH = {s:?} is not a whole number of seconds since 1970")
+        })?),
+        Err(_) => None,
+    };
     for (path, format) in cad {
         let name = path
             .file_name()

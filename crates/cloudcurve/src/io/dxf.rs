@@ -112,7 +112,12 @@ impl Tags {
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 ///
-/// Other dimensions than 2 and 3 do not compile.
+/// Other dimensions than 2 and 3 do not compile:
+/// ```compile_fail
+/// use cloudcurve::bspline::BSpline;
+/// let c = BSpline::new(1, vec![0.0, 0.0, 1.0, 1.0], vec![[0.0; 4], [1.0; 4]], false).unwrap();
+/// cloudcurve::io::write_dxf(&mut Vec::new(), &c, &Default::default()).unwrap();
+/// ```
 ///
 /// # Errors
 /// Any error of `w`.
