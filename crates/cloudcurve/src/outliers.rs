@@ -394,7 +394,10 @@ mod tests {
                 .filter(|(f, r)| **f && !**r)
                 .count();
             let far_count = far.iter().filter(|f| **f).count();
-            assert!(4 * far_count > added, "n={n}: only {far_count} far outliers");
+            assert!(
+                4 * far_count > added,
+                "n={n}: only {far_count} far outliers"
+            );
             assert!(
                 missed * 20 <= far_count,
                 "n={n}: {missed} of {far_count} far outliers kept"
