@@ -56,7 +56,8 @@ pub struct ResolvedParams {
     pub h: Real,
     /// Seed.
     pub seed: u64,
-    /// Degree.
+    /// Degree of the fitted curve: the one asked for, lowered when the ordering left too few
+    /// fit points for it (two fit points give a straight segment of degree 1).
     pub degree: usize,
     /// Number of control points (as fitted, before any wrapping of a closed curve).
     pub control_points: usize,
@@ -472,13 +473,14 @@ pub fn reconstruct_with<const D: usize>(
     fitted.curve = translate_curve(&fitted.curve, &centre)?;
     let t_diag = ms(t);
     let control_points = fitted.control_points;
+    let degree = fitted.curve.degree();
     Ok(Reconstruction {
         input_points: points.len(),
         params: ResolvedParams {
             thin: thinning.params,
             h,
             seed: params.seed,
-            degree: params.degree,
+            degree,
             control_points,
             control_points_automatic: params.control_points.is_none(),
             fit_tolerance,
