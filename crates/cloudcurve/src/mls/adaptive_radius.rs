@@ -3,6 +3,11 @@
 use super::collect::{Collector, Connectivity};
 use crate::point::{sub, Point, Real};
 
+/// Most growth steps of `H` from `H₀` to `h_max` that a radius search may take: the
+/// thinning refuses a given `ε_h` below `(h_max − H₀) / MAX_RADIUS_STEPS` and raises an
+/// automatic one to it, so that a tiny `H₀` or `ε_h` cannot make Algorithm 2 loop for hours.
+pub const MAX_RADIUS_STEPS: usize = 10_000;
+
 /// Settings of the radius search for one point.
 #[derive(Debug, Clone, Copy)]
 pub struct RadiusSearch {
@@ -46,6 +51,17 @@ pub fn correlation_from_eigenvalues(l1: Real, l2: Real) -> Real {
 }
 
 impl RadiusSearch {
+    /// The radius after `h`: `h + ε_h`, at most `h_max`, and `h_max` when the sum rounds back
+    /// to `h` (an `ε_h` below half an ulp of `h`), so the search always ends.
+    fn grow(&self, h: Real) -> Real {
+        let next = (h + self.eps_h).min(self.h_max);
+        if next > h {
+            next
+        } else {
+            self.h_max
+        }
+    }
+
     /// The stopping rule of Algorithm 2 at radius `h`: done once the set is elongated enough
     /// (or `H` is fixed), capped at `h_max` or `max_neighbours`, else `None` (grow on).
     fn decide<const D: usize>(&self, moments: &Moments<D>, h: Real) -> Option<RadiusOutcome> {
@@ -151,7 +167,7 @@ pub fn collect_adaptive<const D: usize>(
         if let Some(outcome) = search.decide(&moments, h) {
             return outcome;
         }
-        h = (h + search.eps_h).min(search.h_max);
+        h = search.grow(h);
     }
 }
 
@@ -181,7 +197,7 @@ pub fn ball_radius_from_sorted<const D: usize>(
         if let Some(outcome) = search.decide(&moments, h) {
             return outcome;
         }
-        h = (h + search.eps_h).min(search.h_max);
+        h = search.grow(h);
     }
 }
 
@@ -316,5 +332,33 @@ mod tests {
             );
             assert!(capped.capped && capped.h <= 0.1);
         }
+    }
+
+    /// An `ε_h` below half an ulp of `H` used to leave `H` unchanged forever (found by the
+    /// fuzzing of RELIABILITY.md); the search now jumps to `h_max` instead.
+    #[test]
+    fn an_increment_that_rounds_away_still_ends_at_the_cap() {
+        // Noise: never elongated, so the search grows to the cap.
+        let mut rng = Rng::new(3);
+        let pts: Vec<[Real; 2]> = (0..50)
+            .map(|_| [rng.range(-1.0, 1.0), rng.range(-1.0, 1.0)])
+            .collect();
+        let index = NeighbourIndex::new(&pts).unwrap();
+        let conn = Connectivity::Ball(&index);
+        let mut c = Collector::new(pts.len());
+        let search = RadiusSearch {
+            h0: 1.0,
+            eps_h: 1e-19,
+            rho0: 0.99,
+            h_max: 2.0,
+            min_neighbours: 12,
+            max_neighbours: 1000,
+            adaptive: true,
+        };
+        let a = collect_adaptive(&mut c, &pts, &conn, 0, &pts[0], &search, 1.0);
+        assert!(a.capped && a.h == 2.0, "{a:?}");
+        let sorted = index.nearest(&pts[0], 50);
+        let b = ball_radius_from_sorted(&pts, &pts[0], &sorted, &search, 1.0);
+        assert!(b.capped && b.h == 2.0, "{b:?}");
     }
 }

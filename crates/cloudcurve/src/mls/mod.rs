@@ -7,7 +7,7 @@ pub mod regression;
 pub mod thinning;
 pub mod weights;
 
-pub use adaptive_radius::{collect_adaptive, RadiusOutcome, RadiusSearch};
+pub use adaptive_radius::{collect_adaptive, RadiusOutcome, RadiusSearch, MAX_RADIUS_STEPS};
 pub use collect::{Collector, Connectivity, Neighbourhood};
 pub use regression::{mls_step, Step};
 pub use thinning::{thin, thin_with, PassReport, ThinParams, Thinning};

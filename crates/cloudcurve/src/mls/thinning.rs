@@ -1,6 +1,8 @@
 //! Iterated MLS thinning of a whole cloud (paper §3, Fig. 9; DESIGN §1.5).
 
-use super::adaptive_radius::{ball_radius_from_sorted, collect_adaptive, RadiusSearch};
+use super::adaptive_radius::{
+    ball_radius_from_sorted, collect_adaptive, RadiusSearch, MAX_RADIUS_STEPS,
+};
 use super::collect::{Collector, Connectivity, Neighbourhood};
 use super::regression::mls_step;
 use super::weights::Weight;
@@ -19,7 +21,8 @@ pub struct ThinParams {
     /// ball neighbourhoods settles on (see `pilot_h0` in the source), so that the thinnest part
     /// of a cloud whose thickness varies 3× still starts below its own radius.
     pub h0: Option<Real>,
-    /// Increment `ε_h` of Algorithm 2. Default `H₀ / 4`.
+    /// Increment `ε_h` of Algorithm 2. Default `H₀ / 4`, raised to `(h_max − H₀) /`
+    /// [`MAX_RADIUS_STEPS`] when smaller; a given value below that bound is refused.
     pub eps_h: Option<Real>,
     /// Correlation threshold `ρ₀`. Default 0.7 (the paper's Fig. 8(c)).
     pub rho0: Real,
@@ -206,7 +209,7 @@ fn pilot_h0<const D: usize>(
         .collect();
     let search = RadiusSearch {
         h0: d10,
-        eps_h: 0.5 * d10,
+        eps_h: (0.5 * d10).max(least_eps_h(d10, h_max)),
         rho0: params.rho0,
         h_max: h_max.max(d10),
         min_neighbours: params.min_neighbours.max(12),
@@ -221,6 +224,31 @@ fn pilot_h0<const D: usize>(
         })
         .collect();
     (PILOT_SHARE * median(radii)).max(d10)
+}
+
+/// The smallest increment that grows `H` from `h0` to `h_max` in at most
+/// [`MAX_RADIUS_STEPS`] steps.
+fn least_eps_h(h0: Real, h_max: Real) -> Real {
+    (h_max - h0).max(0.0) / MAX_RADIUS_STEPS as Real
+}
+
+/// `ε_h`: the given one, refused when smaller than [`least_eps_h`]; else `H₀ / 4`, raised to
+/// [`least_eps_h`] (which only a tiny `H₀` next to a large `h_max` reaches).
+fn resolve_eps_h(given: Option<Real>, h0: Real, h_max: Real) -> Result<Real> {
+    let least = least_eps_h(h0, h_max);
+    match given {
+        Some(eps) if eps < least => Err(Error::InvalidParameter {
+            name: "eps-h",
+            value: eps.to_string(),
+            reason: format!(
+                "must be at least (h-max − h0) / {MAX_RADIUS_STEPS} = {least:e} (h0 = {h0:e}, \
+                 h-max = {h_max:e}): a smaller increment would take more than \
+                 {MAX_RADIUS_STEPS} steps to grow the radius"
+            ),
+        }),
+        Some(eps) => Ok(eps),
+        None => Ok((0.25 * h0).max(least)),
+    }
 }
 
 /// A hash of a point's coordinate bits (SplitMix64 finaliser over each coordinate).
@@ -352,8 +380,9 @@ impl ThinParams {
 /// `max_neighbours` points).
 ///
 /// # Errors
-/// [`Error::InvalidParameter`] for out-of-range parameters; [`Error::TooFewPoints`] for
-/// fewer than 2 points.
+/// [`Error::InvalidParameter`] for out-of-range parameters (also an `eps_h` too small to grow
+/// `H` from `H₀` to `h_max` in [`MAX_RADIUS_STEPS`] steps); [`Error::TooFewPoints`] for fewer than
+/// 2 points.
 pub fn thin<const D: usize>(points: &[Point<D>], params: &ThinParams) -> Result<Thinning<D>> {
     thin_with(points, params, &crate::progress::NoProgress)
 }
@@ -405,7 +434,7 @@ pub fn thin_with<const D: usize>(
         }
     };
     let h_max = h_max.max(2.0 * h0);
-    let eps_h = params.eps_h.unwrap_or(0.25 * h0);
+    let eps_h = resolve_eps_h(params.eps_h, h0, h_max)?;
     let mut resolved = ResolvedThinParams {
         h0,
         eps_h,
