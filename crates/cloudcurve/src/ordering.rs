@@ -163,10 +163,24 @@ impl<const D: usize> Walker<'_, D> {
             .iter()
             .map(|&j| (j as u32, dist(&self.pts[j], p)))
             .collect();
+        // A local fit must not carry the point away from its data: with as few points as a
+        // quadratic has coefficients it interpolates them and can bulge far out (a fuzzed
+        // 3-point cloud moved a fit point a whole cloud diagonal beyond the cloud).
+        let (mut lo, mut hi) = (*p, *p);
+        for &(j, _) in &members {
+            let q = &self.pts[j as usize];
+            for k in 0..D {
+                lo[k] = lo[k].min(q[k]);
+                hi[k] = hi[k].max(q[k]);
+            }
+        }
+        let slack = 0.25 * self.h;
+        let near_the_ball =
+            |q: &Point<D>| (0..D).all(|k| q[k] >= lo[k] - slack && q[k] <= hi[k] + slack);
         match mls_step(self.pts, p, &members, self.h, Weight::Cubic) {
             // ε* is a mean absolute residual: ×1.25 gives a standard deviation for Gaussian
             // scatter, and the average over the ball divides it by √n.
-            Some(step) if dist(&step.moved, p) < self.h => (
+            Some(step) if dist(&step.moved, p) < self.h && near_the_ball(&step.moved) => (
                 step.moved,
                 Some(1.25 * step.error / (members.len() as Real).sqrt()),
             ),
