@@ -90,7 +90,7 @@ fn keys(walk: &[Point<3>], closed: bool, points: &[Point<3>]) -> Vec<(Real, Real
 ///    pipe that close cannot be: the surfaces would overlap).
 /// 4. [`fit`] with tolerance [`TOLERANCE_STANDARD_ERRORS`] × (RMS distance of the translated
 ///    points to the walk) / √g, the automatic number of control points (at most two per
-///    radius of spine length) and `degree`.
+///    radius of spine length, and at most half the centroids) and `degree`.
 ///
 /// # Errors
 /// Those of [`fit`].
@@ -155,8 +155,14 @@ pub fn refit_spine(
     let tolerance = TOLERANCE_STANDARD_ERRORS * rms / (g as Real).sqrt();
     // A pipe's spine cannot bend tighter than its radius (r·κ < 1), so two control points
     // per radius of length are plenty; the cap keeps a scrambled stretch of centroids from
-    // driving the fit to near-interpolation, where it overshoots.
-    let max_cp = ((2.0 * span / radius).ceil() as usize).max(degree + 2);
+    // driving the fit to near-interpolation, where it overshoots. As for the curve pipeline,
+    // the count also stops at half the centroids: with nearly as many control points as
+    // centroids the knots crowd a centroid into a span of its own and the spline swings far
+    // out between centroids while passing through them (a fuzzed 312-point pipe gave a
+    // spine 3 million long with a surface error within bounds).
+    let max_cp = ((2.0 * span / radius).ceil() as usize)
+        .min(centroids.len() / 2)
+        .max(degree + 2);
     let params = FitParams::default()
         .with_max_control_points(Some(max_cp))
         .with_degree(degree)
