@@ -1,6 +1,7 @@
 //! Public-API tests of the whole pipeline: one test binary, a module per concern.
 
 mod fuzz_lite;
+mod fuzz_regressions;
 mod invariance;
 mod quality;
 mod refusals;
