@@ -1,15 +1,26 @@
-//! A bounded, seeded random-input test that runs on stable Rust (issue 5, item 3): random
-//! byte strings and mutated valid XYZ/PLY files through the readers, and small random clouds
-//! through the whole pipeline in 2D and 3D. Every call must return `Ok` or `Err`, never
-//! panic; a cloud that is read or reconstructed must be finite.
+//! A bounded, seeded random-input test that runs on stable Rust (issue 5, item 3), over the
+//! entry points of the cargo-fuzz targets in `fuzz/`: random byte strings and mutated valid
+//! XYZ/PLY files through every reader (text, PLY from memory and from a file, the sniffing
+//! reader of standard input, each also fed a few bytes at a time), written-then-read rows
+//! with normals, and small random clouds with random parameters through the whole pipeline
+//! in 2D and 3D and through the pipe reconstruction. Every call must return `Ok` or `Err`,
+//! never panic; what is accepted must be finite and well formed (a curve inside a generous
+//! box around its cloud), a refusal must say something.
 //!
 //! The seeds are fixed, so a failure names its case and reproduces. Raise
 //! `CLOUDCURVE_FUZZ_ROUNDS` (a multiplier, default 1) to run longer.
 
+use std::io::{self, BufRead, Read};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
-use cloudcurve::io::{read_points_from, read_points_from_with, Format, ReadOptions};
-use cloudcurve::reconstruct::{reconstruct, ReconstructParams};
+use cloudcurve::generate::{pipe_surface, Shape3};
+use cloudcurve::io::{
+    read_points_from, read_points_from_with, read_points_sniffed, read_points_with, sniff_format,
+    Format, PointTable, ReadError, ReadOptions,
+};
+use cloudcurve::mls::{Neighbourhood, ThinParams, Weight};
+use cloudcurve::pipe::{reconstruct_pipe, PipeParams};
+use cloudcurve::reconstruct::{reconstruct, ReconstructParams, Reconstruction};
 use cloudcurve::rng::Rng;
 use cloudcurve::Point;
 
@@ -55,28 +66,128 @@ fn random_bytes(rng: &mut Rng, len: usize) -> Vec<u8> {
         .collect()
 }
 
-/// Reads `bytes` as `format` with the default options and with tight ones; checks a
-/// returned table. Whether the default read succeeded.
+/// A reader that hands out its bytes in chunks of at most `chunk` bytes, as a pipe does.
+struct Chunked<'a> {
+    bytes: &'a [u8],
+    chunk: usize,
+}
+
+impl Read for Chunked<'_> {
+    fn read(&mut self, buf: &mut [u8]) -> io::Result<usize> {
+        let n = self.chunk.min(buf.len()).min(self.bytes.len());
+        buf[..n].copy_from_slice(&self.bytes[..n]);
+        self.bytes = &self.bytes[n..];
+        Ok(n)
+    }
+}
+
+impl BufRead for Chunked<'_> {
+    fn fill_buf(&mut self) -> io::Result<&[u8]> {
+        Ok(&self.bytes[..self.chunk.min(self.bytes.len())])
+    }
+    fn consume(&mut self, amt: usize) {
+        self.bytes = &self.bytes[amt..];
+    }
+}
+
+fn chunked(bytes: &[u8], chunk: usize) -> Chunked<'_> {
+    Chunked {
+        bytes,
+        chunk: chunk.max(1),
+    }
+}
+
+/// Checks a read result (a table well formed and finite, a refusal one non-empty line);
+/// whether it was accepted.
+fn check_read(r: &Result<PointTable, ReadError>) -> bool {
+    match r {
+        Ok(table) => {
+            assert!(matches!(table.dimension, 2 | 3));
+            assert!(!table.is_empty());
+            assert_eq!(table.coords.len(), table.len() * table.dimension);
+            assert!(table.coords.iter().all(|c| c.is_finite()));
+            if let Some(n) = &table.normals {
+                assert_eq!(n.len(), table.len());
+                assert!(n.iter().flatten().all(|c| c.is_finite()));
+            }
+            true
+        }
+        Err(e) => {
+            let message = e.to_string();
+            assert!(
+                !message.trim().is_empty() && !message.contains('\n'),
+                "{message:?}"
+            );
+            false
+        }
+    }
+}
+
+/// Two reads agree: the same table, or the same refusal.
+fn assert_same_read(a: &Result<PointTable, ReadError>, b: &Result<PointTable, ReadError>) {
+    match (a, b) {
+        (Ok(x), Ok(y)) => assert_eq!(x, y),
+        (Err(x), Err(y)) => assert_eq!(x.to_string(), y.to_string()),
+        _ => panic!("reads disagree: {a:?} vs {b:?}"),
+    }
+}
+
+/// Reads `bytes` as `format` with the default options, with tight ones and a few bytes at
+/// a time (which must agree with the whole read); checks every result. Whether the default
+/// read succeeded.
 fn read_both_ways(bytes: &[u8], format: Format) -> bool {
-    let ok = read_points_from(bytes, format, "fuzz").is_ok();
+    let whole = read_points_from(bytes, format, "fuzz");
+    let ok = check_read(&whole);
     let tight = ReadOptions::default()
         .with_max_points(20)
         .with_max_line_bytes(64);
-    for table in [
-        read_points_from(bytes, format, "fuzz"),
-        read_points_from_with(bytes, format, "fuzz", &tight),
-    ]
-    .into_iter()
-    .flatten()
-    {
-        assert!(matches!(table.dimension, 2 | 3));
-        assert!(!table.is_empty());
-        assert_eq!(table.coords.len(), table.len() * table.dimension);
-        assert!(table.coords.iter().all(|c| c.is_finite()));
-        if let Some(n) = &table.normals {
-            assert_eq!(n.len(), table.len());
-            assert!(n.iter().flatten().all(|c| c.is_finite()));
+    check_read(&read_points_from_with(bytes, format, "fuzz", &tight));
+    let chunk = 1 + bytes.len() % 7;
+    let slow = read_points_from_with(
+        chunked(bytes, chunk),
+        format,
+        "fuzz",
+        &ReadOptions::default(),
+    );
+    assert_same_read(&whole, &slow);
+    ok
+}
+
+/// The reader of standard input: the same answer as the reader of the format it sniffs,
+/// whether the bytes come at once or one at a time.
+fn read_sniffed(bytes: &[u8]) -> bool {
+    let options = ReadOptions::default();
+    let sniffed = read_points_sniffed(bytes, "<stdin>", &options);
+    let format = sniff_format(&bytes[..bytes.len().min(4)]);
+    assert_same_read(
+        &sniffed,
+        &read_points_from_with(bytes, format, "<stdin>", &options),
+    );
+    assert_same_read(
+        &sniffed,
+        &read_points_sniffed(chunked(bytes, 1), "<stdin>", &options),
+    );
+    check_read(&sniffed)
+}
+
+/// A PLY read from a file, whose size the reader then knows: an accepted file reads as from
+/// memory; a file is never accepted where the stream is refused.
+fn read_ply_file(bytes: &[u8], seed: u64) -> bool {
+    let path = std::env::temp_dir().join(format!(
+        "cloudcurve-fuzz-lite-{}-{seed}.ply",
+        std::process::id()
+    ));
+    std::fs::write(&path, bytes).unwrap();
+    let from_file = read_points_with(&path, &ReadOptions::default());
+    std::fs::remove_file(&path).unwrap();
+    let ok = check_read(&from_file);
+    match (read_points_from(bytes, Format::Ply, "m"), from_file) {
+        (Ok(a), Ok(mut b)) => {
+            b.source_name = a.source_name.clone();
+            assert_eq!(a, b);
         }
+        (Err(e), Ok(_)) => panic!("the stream is refused ({e}), the file accepted"),
+        _ => {}
     }
     ok
 }
@@ -176,7 +287,8 @@ fn readers_never_panic_on_random_bytes() {
             bytes = ply;
         }
         let text = read_both_ways(&bytes, Format::Text);
-        read_both_ways(&bytes, Format::Ply) || text
+        let sniffed = read_sniffed(&bytes);
+        read_both_ways(&bytes, Format::Ply) || text || sniffed
     });
 }
 
@@ -196,7 +308,138 @@ fn readers_never_panic_on_mutated_files() {
             read_points_from(valid.as_slice(), Format::Ply, "valid.ply").unwrap();
         }
         let b = mutate(&mut rng, valid);
+        if seed % 20 == 0 {
+            read_ply_file(&b, seed);
+        }
+        read_sniffed(&b);
         read_both_ways(&b, Format::Ply)
+    });
+}
+
+/// A value to write: a short decimal, any magnitude, or not finite.
+fn random_value(rng: &mut Rng) -> f64 {
+    match rng.below(12) {
+        0 => f64::NAN,
+        1 => [f64::INFINITY, f64::NEG_INFINITY][rng.below(2)],
+        2 => rng.range(-1.0, 1.0) * 10f64.powi(rng.below(600) as i32 - 300),
+        3 => -0.0,
+        _ => (rng.range(-1e4, 1e4) * 100.0).round() / 100.0,
+    }
+}
+
+/// Rows `x y z nx ny nz` written as 6-column text or as PLY with normals (any encoding,
+/// float or double, any property order, sometimes an extra property or a missing `nz`)
+/// read back exactly when finite, and refused otherwise (as the `read_normals` target).
+#[test]
+fn normals_are_read_back_exactly_or_refused() {
+    let names = ["x", "y", "z", "nx", "ny", "nz"];
+    for_seeds("rows with normals", 3_000 * rounds() as u64, true, |seed| {
+        let mut rng = Rng::new(seed ^ 0x6e6f726d);
+        let rows: Vec<[f64; 6]> = (0..rng.below(25))
+            .map(|_| {
+                let finite = rng.below(6) != 0;
+                std::array::from_fn(|_| {
+                    let v = random_value(&mut rng);
+                    if finite && !v.is_finite() {
+                        1.5
+                    } else {
+                        v
+                    }
+                })
+            })
+            .collect();
+        let (bytes, expected, format) = if rng.below(2) == 0 {
+            let sep = [" ", "\t", ",", ";", " , "][rng.below(5)];
+            let exponent = rng.below(2) == 0;
+            let mut s = String::new();
+            if rng.below(3) == 0 {
+                s.push_str(&names.join(sep));
+                s.push('\n');
+            }
+            for r in &rows {
+                let fields: Vec<String> = r
+                    .iter()
+                    .map(|v| {
+                        if exponent {
+                            format!("{v:e}")
+                        } else {
+                            format!("{v}")
+                        }
+                    })
+                    .collect();
+                s.push_str(&fields.join(sep));
+                s.push_str(["\n", "\r\n", " # c\n"][rng.below(3)]);
+            }
+            let ok = !rows.is_empty() && rows.iter().flatten().all(|v| v.is_finite());
+            (s.into_bytes(), ok.then(|| rows.clone()), Format::Text)
+        } else {
+            let encoding = ["ascii", "binary_little_endian", "binary_big_endian"][rng.below(3)];
+            let double = rng.below(2) == 0;
+            let partial = rng.below(8) == 0;
+            let extra = rng.below(4) == 0;
+            let mut props: Vec<usize> = (0..if partial { 5 } else { 6 }).collect();
+            rng.shuffle(&mut props);
+            let ty = if double { "double" } else { "float" };
+            let mut b = format!(
+                "ply\nformat {encoding} 1.0\nelement vertex {}\n",
+                rows.len()
+            )
+            .into_bytes();
+            if extra {
+                b.extend_from_slice(b"property uchar flag\n");
+            }
+            for &p in &props {
+                b.extend_from_slice(format!("property {ty} {}\n", names[p]).as_bytes());
+            }
+            b.extend_from_slice(b"end_header\n");
+            let stored = |v: f64| if double { v } else { f64::from(v as f32) };
+            for r in &rows {
+                if extra {
+                    if encoding == "ascii" {
+                        b.extend_from_slice(b"7 ");
+                    } else {
+                        b.push(7);
+                    }
+                }
+                for &p in &props {
+                    let v = r[p];
+                    match (encoding, double) {
+                        ("ascii", _) => b.extend_from_slice(format!("{} ", stored(v)).as_bytes()),
+                        ("binary_little_endian", true) => b.extend_from_slice(&v.to_le_bytes()),
+                        ("binary_little_endian", false) => {
+                            b.extend_from_slice(&(v as f32).to_le_bytes())
+                        }
+                        (_, true) => b.extend_from_slice(&v.to_be_bytes()),
+                        (_, false) => b.extend_from_slice(&(v as f32).to_be_bytes()),
+                    }
+                }
+                if encoding == "ascii" {
+                    b.push(b'\n');
+                }
+            }
+            let values: Vec<[f64; 6]> = rows.iter().map(|r| r.map(stored)).collect();
+            let ok =
+                !partial && !values.is_empty() && values.iter().flatten().all(|v| v.is_finite());
+            (b, ok.then_some(values), Format::Ply)
+        };
+        let read = read_points_from(bytes.as_slice(), format, "n");
+        check_read(&read);
+        let slow = read_points_from(chunked(&bytes, 1 + rng.below(9)), format, "n");
+        assert_same_read(&read, &slow);
+        match (expected, read) {
+            (Some(rows), Ok(t)) => {
+                assert_eq!((t.dimension, t.len()), (3, rows.len()));
+                let normals = t.normals.as_ref().expect("normals were written");
+                for (i, r) in rows.iter().enumerate() {
+                    let got = [&t.coords[3 * i..3 * i + 3], &normals[i][..]].concat();
+                    assert_eq!(got, r, "seed {seed} row {i}");
+                }
+                true
+            }
+            (Some(_), Err(e)) => panic!("seed {seed}: a valid file was refused: {e}"),
+            (None, Ok(t)) => panic!("seed {seed}: an invalid file was accepted: {t:?}"),
+            (None, Err(_)) => false,
+        }
     });
 }
 
@@ -235,9 +478,74 @@ fn random_cloud<const D: usize>(rng: &mut Rng) -> Vec<Point<D>> {
     pts
 }
 
-fn reconstruct_is_total<const D: usize>(seed: u64) -> bool {
-    let mut rng = Rng::new(seed ^ 0x5eed);
-    let pts = random_cloud::<D>(&mut rng);
+/// The box of `points` grown on every side by its diagonal (and a rounding margin): `None`
+/// for no points.
+fn generous_box<const D: usize>(points: &[Point<D>]) -> Option<(Point<D>, Point<D>)> {
+    let first = points.first()?;
+    let (mut lo, mut hi) = (*first, *first);
+    for p in points {
+        for k in 0..D {
+            lo[k] = lo[k].min(p[k]);
+            hi[k] = hi[k].max(p[k]);
+        }
+    }
+    let d = (0..D).map(|k| (hi[k] - lo[k]).powi(2)).sum::<f64>().sqrt();
+    for k in 0..D {
+        let margin = d + 1e-9 * lo[k].abs().max(hi[k].abs()) + f64::MIN_POSITIVE;
+        lo[k] -= margin;
+        hi[k] += margin;
+    }
+    Some((lo, hi))
+}
+
+fn assert_inside<const D: usize>(b: &(Point<D>, Point<D>), p: &Point<D>, what: &str) {
+    assert!(
+        (0..D).all(|k| p[k].is_finite() && p[k] >= b.0[k] && p[k] <= b.1[k]),
+        "{what} {p:?} outside {b:?}"
+    );
+}
+
+/// What an accepted reconstruction must satisfy (as the fuzz targets check it).
+fn check_reconstruction<const D: usize>(
+    pts: &[Point<D>],
+    params: &ReconstructParams,
+    rec: &Reconstruction<D>,
+) {
+    let b = generous_box(pts).unwrap();
+    assert_eq!(rec.samples.len(), params.samples);
+    for s in &rec.samples {
+        assert_inside(&b, s, "sample");
+    }
+    let curve = rec.curve();
+    assert!(curve
+        .control_points()
+        .iter()
+        .flatten()
+        .all(|c| c.is_finite()));
+    let (u0, u1) = curve.domain();
+    assert!(u0 < u1);
+    for i in 0..=8 {
+        let u = u0 + (u1 - u0) * i as f64 / 8.0;
+        assert_inside(&b, &curve.evaluate(u), "curve point");
+    }
+    assert!(rec.fit.max_error.is_finite() && rec.fit.rms_error.is_finite());
+    assert!(rec.params.h.is_finite() && rec.params.h > 0.0);
+    assert_eq!(rec.params.degree, curve.degree());
+    assert!(rec.params.control_points > rec.params.degree);
+}
+
+/// A length parameter: automatic, a share of the extent `d` (0 included), or a bad value.
+fn random_length(rng: &mut Rng, d: f64) -> Option<f64> {
+    match rng.below(10) {
+        0..=5 => None,
+        6 | 7 => Some(rng.uniform().powi(3) * 2.0 * d),
+        8 => Some(d * 10f64.powi(-(rng.below(300) as i32))),
+        _ => Some([0.0, -1.0, f64::NAN, f64::INFINITY, 1e300][rng.below(5)]),
+    }
+}
+
+/// Random values for every parameter, mostly defaults (as the fuzz targets' `Params`).
+fn random_params(rng: &mut Rng, seed: u64, d: f64) -> ReconstructParams {
     let mut params = ReconstructParams {
         seed,
         samples: 50,
@@ -249,21 +557,48 @@ fn reconstruct_is_total<const D: usize>(seed: u64) -> bool {
     if rng.below(4) == 0 {
         params.degree = rng.below(5);
     }
-    if let Ok(rec) = reconstruct(&pts, &params) {
-        assert_eq!(rec.samples.len(), 50);
-        assert!(
-            rec.samples.iter().flatten().all(|c| c.is_finite()),
-            "non-finite sample"
-        );
-        assert!(rec
-            .curve()
-            .control_points()
-            .iter()
-            .flatten()
-            .all(|c| c.is_finite()));
-        return true;
+    if rng.below(3) != 0 {
+        return params;
     }
-    false
+    let t = ThinParams::default();
+    params.thin = ThinParams {
+        h0: random_length(rng, d),
+        eps_h: random_length(rng, d),
+        rho0: [t.rho0, rng.uniform(), 0.0, 1.0][rng.below(4)],
+        h_max: random_length(rng, d),
+        adaptive: rng.below(4) != 0,
+        neighbourhood: [Neighbourhood::Emst, Neighbourhood::Ball][rng.below(2)],
+        weight: [Weight::Cubic, Weight::Gaussian][rng.below(2)],
+        tolerance: random_length(rng, d),
+        max_passes: rng.below(5),
+        min_neighbours: [t.min_neighbours, rng.below(70)][rng.below(2)],
+        max_neighbours: [t.max_neighbours, rng.below(300)][rng.below(2)],
+        work_points: [t.work_points, rng.below(400)][rng.below(2)],
+    };
+    params.order_h = random_length(rng, d);
+    params.fit_tolerance = random_length(rng, d);
+    params.closed = [None, Some(false), Some(true)][rng.below(3)];
+    params.samples = [50, 2, 1, 0, 300][rng.below(5)];
+    params
+}
+
+fn reconstruct_is_total<const D: usize>(seed: u64) -> bool {
+    let mut rng = Rng::new(seed ^ 0x5eed);
+    let pts = random_cloud::<D>(&mut rng);
+    let d = generous_box(&pts).map_or(1.0, |(lo, hi)| {
+        (0..D).map(|k| (hi[k] - lo[k]).powi(2)).sum::<f64>().sqrt() / 3.0
+    });
+    let params = random_params(&mut rng, seed, d);
+    match reconstruct(&pts, &params) {
+        Ok(rec) => {
+            check_reconstruction(&pts, &params, &rec);
+            true
+        }
+        Err(e) => {
+            assert!(!e.to_string().trim().is_empty());
+            false
+        }
+    }
 }
 
 #[test]
@@ -284,4 +619,93 @@ fn reconstruct_never_panics_on_small_random_clouds_3d() {
         true,
         reconstruct_is_total::<3>,
     );
+}
+
+/// A pipe: a generated surface (64–400 points; from about 300 the generated spines are
+/// accepted), half of them plain and half with a few points moved, normals edited, made up
+/// or left out, a random radius and rounds; or a random cloud.
+fn pipe_is_total(seed: u64) -> bool {
+    let mut rng = Rng::new(seed ^ 0x9199e);
+    let (mut points, normals) = if rng.below(5) == 0 {
+        let mut pts = random_cloud::<3>(&mut rng);
+        pts.extend(random_cloud::<3>(&mut rng));
+        pts.extend(random_cloud::<3>(&mut rng));
+        (pts, None)
+    } else {
+        let shape = Shape3::ALL[rng.below(3)];
+        let n = 64 + rng.below(337);
+        // Half of them plain pipes that should be accepted, the rest anything allowed.
+        let plain = seed.is_multiple_of(2);
+        let r = if plain { 0.3 } else { rng.range(0.01, 0.5) };
+        let p = if plain { 0.02 } else { rng.range(0.0, 0.24) };
+        match pipe_surface(shape, n, r, p, rng.below(2) == 0, seed) {
+            Ok(s) => (s.points, s.normals),
+            Err(e) => {
+                assert!(!e.to_string().is_empty());
+                return false;
+            }
+        }
+    };
+    let chaos = seed % 2 == 1;
+    for _ in 0..if chaos { rng.below(4) } else { 0 } {
+        let i = rng.below(points.len().max(1));
+        if let Some(p) = points.get_mut(i) {
+            p[rng.below(3)] += rng.range(-1.0, 1.0);
+        }
+    }
+    let normals: Option<Vec<Point<3>>> = match if chaos { rng.below(5) } else { 4 } {
+        0 => None,
+        1 => normals.map(|mut n| {
+            let len = n.len();
+            n[rng.below(len)] = [[0.0; 3], [f64::NAN, 0.0, 1.0], [1e300; 3]][rng.below(3)];
+            n
+        }),
+        2 => Some(
+            (0..points.len() + rng.below(2))
+                .map(|_| {
+                    [
+                        rng.range(-1.0, 1.0),
+                        rng.range(-1.0, 1.0),
+                        rng.range(-1.0, 1.0),
+                    ]
+                })
+                .collect(),
+        ),
+        _ => normals,
+    };
+    let d = generous_box(&points).map_or(1.0, |(lo, hi)| {
+        (0..3).map(|k| (hi[k] - lo[k]).powi(2)).sum::<f64>().sqrt() / 3.0
+    });
+    let params = if chaos {
+        PipeParams::default()
+            .with_radius(random_length(&mut rng, d))
+            .with_rounds(rng.below(4))
+    } else {
+        PipeParams::default()
+    }
+    .with_seed(seed);
+    match reconstruct_pipe(&points, normals.as_deref(), &params) {
+        Ok(pipe) => {
+            let b = generous_box(&points).unwrap();
+            assert!(pipe.radius.value.is_finite() && pipe.radius.value > 0.0);
+            for s in &pipe.spine.samples {
+                assert_inside(&b, s, "spine sample");
+            }
+            assert_eq!(pipe.surface_distances.len(), points.len());
+            assert!(pipe.surface_distances.iter().all(|d| d.is_finite()));
+            assert!(pipe.normals.iter().flatten().all(|c| c.is_finite()));
+            let mesh = pipe.mesh(8).unwrap();
+            assert!(mesh.vertices.iter().flatten().all(|c| c.is_finite()));
+            true
+        }
+        Err(e) => {
+            assert!(!e.to_string().trim().is_empty());
+            false
+        }
+    }
+}
+
+#[test]
+fn pipe_never_panics_on_small_random_surfaces() {
+    for_seeds("pipes", 150 * rounds() as u64, true, pipe_is_total);
 }
