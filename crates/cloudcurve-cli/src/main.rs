@@ -11,6 +11,8 @@ use std::process::ExitCode;
 
 fn main() -> ExitCode {
     let cli = args::Cli::parse();
+    #[cfg(unix)]
+    remove_temporary_files_on_signals();
     match run(cli) {
         Ok(code) => code,
         Err(err) => {
@@ -42,4 +44,25 @@ fn run(cli: args::Cli) -> anyhow::Result<ExitCode> {
         args::Command::Pipe(a) => commands::pipe::run(&a),
     }?;
     Ok(ExitCode::SUCCESS)
+}
+
+/// On SIGINT, SIGTERM or SIGHUP: removes the temporary files of any output being written and
+/// keeps the rest from being renamed into place ([`cloudcurve::io::stop_writes`]), then ends
+/// the process by the same signal, as its default action would. An interrupted run so
+/// leaves no output and no temporary file (RELIABILITY.md, "Interruption").
+#[cfg(unix)]
+fn remove_temporary_files_on_signals() {
+    use signal_hook::consts::{SIGHUP, SIGINT, SIGTERM};
+    use signal_hook::iterator::Signals;
+    let Ok(mut signals) = Signals::new([SIGINT, SIGTERM, SIGHUP]) else {
+        // Without the handler a signal kills the process at once, as it always did.
+        return;
+    };
+    std::thread::spawn(move || {
+        if let Some(signal) = signals.forever().next() {
+            cloudcurve::io::stop_writes();
+            let _ = signal_hook::low_level::emulate_default_handler(signal);
+            std::process::exit(128 + signal);
+        }
+    });
 }

@@ -4,11 +4,45 @@ use std::fs::{self, File, OpenOptions};
 use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::{Mutex, MutexGuard, PoisonError};
 
 use crate::Error;
 
 /// Distinguishes temporary files of one process (several threads may write at once).
 static COUNTER: AtomicUsize = AtomicUsize::new(0);
+
+/// The temporary files of this process that exist and are neither renamed into place nor
+/// removed yet. Its lock is held while one is created (and registered), while a set of
+/// renames runs, and forever after [`stop_writes`].
+static PENDING: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+
+fn pending() -> MutexGuard<'static, Vec<PathBuf>> {
+    PENDING.lock().unwrap_or_else(PoisonError::into_inner)
+}
+
+fn unregister(pending: &mut Vec<PathBuf>, path: &Path) {
+    if let Some(i) = pending.iter().position(|p| p == path) {
+        pending.swap_remove(i);
+    }
+}
+
+/// Removes every temporary file that [`write_atomic`] and [`write_files_atomic`] of this
+/// process have created and not yet renamed, and stops them for good: from then on, a
+/// write that would create a temporary file or rename one waits forever.
+///
+/// For a handler of SIGINT/SIGTERM that is about to end the process, so that an
+/// interrupted run leaves neither a temporary file nor part of its outputs behind. If the
+/// renames of a [`write_files_atomic`] are under way, this waits until all of them are done
+/// (they take microseconds), so the outputs are then all new. Returns once the files are
+/// removed; the caller then ends the process.
+pub fn stop_writes() {
+    let mut pending = pending();
+    for path in pending.drain(..) {
+        let _ = fs::remove_file(&path);
+    }
+    // Keep the lock until the process ends.
+    std::mem::forget(pending);
+}
 
 /// Removes the temporary file when dropped, unless it was renamed into place; this also
 /// covers a panic inside the caller's closure.
@@ -20,7 +54,9 @@ struct TempGuard {
 impl Drop for TempGuard {
     fn drop(&mut self) {
         if self.armed {
+            let mut pending = pending();
             let _ = fs::remove_file(&self.path);
+            unregister(&mut pending, &self.path);
         }
     }
 }
@@ -44,7 +80,7 @@ pub fn write_atomic(
     path: &Path,
     write: impl FnOnce(&mut dyn Write) -> io::Result<()>,
 ) -> Result<(), Error> {
-    stage(path, write)?.commit()
+    commit_all(vec![stage(path, write)?])
 }
 
 /// Writes several files so that a failure leaves none of them changed: every file is first
@@ -55,19 +91,56 @@ pub fn write_atomic(
 /// first ones behind as a half-done result.
 ///
 /// # Errors
-/// As [`write_atomic`], naming the path that failed. When writing any temporary file fails,
-/// all of them are removed and no target is touched. A rename failing after others succeeded
-/// (rare: same directory, already created) leaves the earlier targets replaced.
+/// As [`write_atomic`], naming the path that failed. When writing any temporary file fails
+/// (a missing or unwritable directory, a target that is a directory, a full disk), all of
+/// them are removed and no target is touched. A rename failing after others succeeded
+/// (rare: every check has passed by then) leaves the earlier targets replaced.
+///
+/// # Interruption
+/// A process that ends by a signal while writing leaves its temporary files behind unless
+/// its handler calls [`stop_writes`] first (the `cloudcurve` command does, for SIGINT,
+/// SIGTERM and SIGHUP). A target is never seen half-written either way.
 pub fn write_files_atomic<P: AsRef<Path>, B: AsRef<[u8]>>(files: &[(P, B)]) -> Result<(), Error> {
     let staged = files
         .iter()
         .map(|(path, bytes)| stage(path.as_ref(), |w| w.write_all(bytes.as_ref())))
         .collect::<Result<Vec<_>, _>>()?;
-    // On an error the remaining staged files are dropped, which removes their temporaries.
-    for file in staged {
-        file.commit()?;
+    commit_all(staged)
+}
+
+/// Renames every staged file into place, in order, under the lock of [`PENDING`] (so that
+/// [`stop_writes`] sees either none or all of them renamed); then syncs the directories.
+/// On a failed rename the rest are not renamed, and their temporaries are removed.
+fn commit_all(staged: Vec<Staged>) -> Result<(), Error> {
+    let mut result = Ok(());
+    let mut left = Vec::new();
+    let mut dirs: Vec<PathBuf> = Vec::new();
+    {
+        let mut pending = pending();
+        let mut files = staged.into_iter();
+        for mut file in files.by_ref() {
+            if let Err(e) = fs::rename(&file.guard.path, &file.target) {
+                result = Err(write_error(&file.target, e));
+                left.push(file);
+                break;
+            }
+            file.guard.armed = false;
+            unregister(&mut pending, &file.guard.path);
+            if !dirs.contains(&file.dir) {
+                dirs.push(file.dir.clone());
+            }
+        }
+        left.extend(files);
     }
-    Ok(())
+    // Dropped outside the lock: each removes its temporary file.
+    drop(left);
+    #[cfg(unix)]
+    for dir in &dirs {
+        if let Ok(d) = File::open(dir) {
+            let _ = d.sync_all();
+        }
+    }
+    result
 }
 
 /// A complete, synced temporary file waiting to be renamed over its target.
@@ -100,6 +173,13 @@ fn stage(
         Some(d) if !d.as_os_str().is_empty() => d,
         _ => Path::new("."),
     };
+    // Found now rather than by the rename, so that no other output of the set is renamed.
+    if fs::metadata(path).is_ok_and(|m| m.is_dir()) {
+        return Err(fail(io::Error::new(
+            io::ErrorKind::IsADirectory,
+            "it is a directory",
+        )));
+    }
     let (file, guard) = create_temp(dir, &name.to_string_lossy())
         .map_err(|e| explain_dir_error(dir, e))
         .map_err(fail)?;
@@ -113,19 +193,6 @@ fn stage(
         target: path.to_path_buf(),
         dir: dir.to_path_buf(),
     })
-}
-
-impl Staged {
-    /// Renames the temporary file over the target and syncs the directory (best effort).
-    fn commit(mut self) -> Result<(), Error> {
-        fs::rename(&self.guard.path, &self.target).map_err(|e| write_error(&self.target, e))?;
-        self.guard.armed = false;
-        #[cfg(unix)]
-        if let Ok(d) = File::open(&self.dir) {
-            let _ = d.sync_all();
-        }
-        Ok(())
-    }
 }
 
 /// Says what is wrong with the output directory `dir` when a file cannot be created in it
@@ -150,8 +217,14 @@ fn create_temp(dir: &Path, name: &str) -> io::Result<(File, TempGuard)> {
     for _ in 0..16 {
         let n = COUNTER.fetch_add(1, Ordering::Relaxed);
         let path = dir.join(format!(".{name}.{pid}.{n}.tmp"));
+        // Created and registered under the lock, so that `stop_writes` removes every
+        // temporary file that exists.
+        let mut pending = pending();
         match OpenOptions::new().write(true).create_new(true).open(&path) {
-            Ok(file) => return Ok((file, TempGuard { path, armed: true })),
+            Ok(file) => {
+                pending.push(path.clone());
+                return Ok((file, TempGuard { path, armed: true }));
+            }
             Err(e) if e.kind() == io::ErrorKind::AlreadyExists => last = Some(e),
             Err(e) => return Err(e),
         }
@@ -282,6 +355,23 @@ mod tests {
         fs::write(target.join("keep"), "k").unwrap();
         assert!(write_atomic(&target, |w| w.write_all(b"x")).is_err());
         assert_eq!(entries(&dir), ["sub"]);
+        fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn a_directory_among_the_targets_fails_before_any_rename() {
+        let dir = temp_dir("dirset");
+        fs::create_dir(dir.join("fig.svg")).unwrap();
+        let e = write_files_atomic(&[(dir.join("out.json"), "1"), (dir.join("fig.svg"), "2")])
+            .unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            format!(
+                "cannot write {}: it is a directory",
+                dir.join("fig.svg").display()
+            )
+        );
+        assert_eq!(entries(&dir), ["fig.svg"]);
         fs::remove_dir_all(&dir).unwrap();
     }
 

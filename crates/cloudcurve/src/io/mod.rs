@@ -41,7 +41,7 @@ use std::path::Path;
 
 use crate::point::{points_from_flat, Point, Real};
 
-pub use atomic_write::{write_atomic, write_files_atomic};
+pub use atomic_write::{stop_writes, write_atomic, write_files_atomic};
 pub use error::{ReadError, ReadErrorKind};
 pub use write::{
     write_points_ply, write_points_xyz, write_polyline_obj, write_polyline_ply, write_samples_csv,
