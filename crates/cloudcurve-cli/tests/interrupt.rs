@@ -115,11 +115,11 @@ fn start(d: &Dir) -> Child {
         .unwrap()
 }
 
-/// Sends `signal` to the child with `kill(1)`.
+/// Sends `signal` to the child with the shell's `kill` (a builtin, so no procps needed).
 fn send(child: &Child, signal: i32) {
-    let status = Command::new("kill")
-        .arg(format!("-{signal}"))
-        .arg(child.id().to_string())
+    let status = Command::new("sh")
+        .arg("-c")
+        .arg(format!("kill -{signal} {}", child.id()))
         .status()
         .unwrap();
     assert!(status.success(), "kill -{signal} failed");
@@ -224,8 +224,11 @@ fn interrupt_while_writing(name: &str, signal: i32) -> (Dir, ExitStatus) {
         }
         let mut child = start(&d);
         if !wait_for_a_temporary_file(&mut child, &d) {
+            // Finished between two looks at the directory (a very slow poll): try again.
             let (status, stderr) = finish(child);
-            panic!("the run ended without writing: {status:?} {stderr}");
+            assert!(status.success(), "{status:?} {stderr}");
+            eprintln!("{name}: attempt {attempt} wrote its outputs between two polls");
+            continue;
         }
         send(&child, signal);
         let (status, stderr) = finish(child);
