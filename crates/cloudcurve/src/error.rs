@@ -52,13 +52,14 @@ pub enum Error {
     },
     /// The surface points do not describe a pipe surface (paper §6): a measured criterion
     /// failed, so no spine is fabricated.
-    #[error("not a pipe surface: {criterion} = {value:.4} {comparison} {threshold}: {reason}")]
+    #[error("not a pipe surface: {}", not_a_pipe(criterion, *value, comparison, *threshold, reason))]
     NotAPipe {
         /// Name of the failed criterion (as reported in the diagnostics).
         criterion: &'static str,
         /// Its measured value.
         value: Real,
-        /// `"<"` or `">"`: how the value compares with the threshold (the failing side).
+        /// `"<"` or `">"`: how the value compares with the threshold (the failing side); empty
+        /// for a criterion without a number (`spine`: the value is then NaN).
         comparison: &'static str,
         /// The threshold it had to meet.
         threshold: Real,
@@ -87,3 +88,50 @@ pub enum Error {
 
 /// `Result` with the library's [`Error`].
 pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+/// The message of [`Error::NotAPipe`]: `criterion = value < threshold: reason`, or
+/// `criterion: reason` for a criterion without a number (such as `spine`).
+fn not_a_pipe(
+    criterion: &str,
+    value: Real,
+    comparison: &str,
+    threshold: Real,
+    reason: &str,
+) -> String {
+    if value.is_nan() {
+        format!("{criterion}: {reason}")
+    } else {
+        format!("{criterion} = {value:.4} {comparison} {threshold}: {reason}")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn not_a_pipe_without_a_number_prints_no_nan() {
+        let e = Error::NotAPipe {
+            criterion: "spine",
+            value: Real::NAN,
+            comparison: "",
+            threshold: Real::NAN,
+            reason: "the translated points are not curve-like: too few".into(),
+        };
+        assert_eq!(
+            e.to_string(),
+            "not a pipe surface: spine: the translated points are not curve-like: too few"
+        );
+        let e = Error::NotAPipe {
+            criterion: "surface_rms",
+            value: 0.25941,
+            comparison: ">",
+            threshold: 0.25,
+            reason: "far".into(),
+        };
+        assert_eq!(
+            e.to_string(),
+            "not a pipe surface: surface_rms = 0.2594 > 0.25: far"
+        );
+    }
+}
