@@ -70,7 +70,7 @@ use std::path::Path;
 
 use crate::point::{points_from_flat, Point, Real};
 
-pub use atomic_write::{write_atomic, write_files_atomic};
+pub use atomic_write::{stop_writes, write_atomic, write_files_atomic};
 pub use cad::{clamped_form, CadHeader, CurveFormat, CURVE_EXTENSIONS};
 pub use dxf::write_dxf;
 pub use error::{ReadError, ReadErrorKind};
