@@ -70,7 +70,7 @@ pub struct ReconstructArgs {
     /// Also write the sampled curve as an OBJ polyline (one `l` element).
     #[arg(long, value_name = "FILE.obj")]
     pub curve_obj: Option<PathBuf>,
-    /// Also write the curve samples as CSV (x,y[,z],u: with their curve parameters).
+    /// Also write the curve samples as CSV (x,y\[,z\],u: with their curve parameters).
     #[arg(long, value_name = "FILE.csv")]
     pub samples_csv: Option<PathBuf>,
     /// Also write the input cloud as PLY (z = 0 for 2D input).
