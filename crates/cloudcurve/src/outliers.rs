@@ -256,6 +256,11 @@ fn median(values: &[Real]) -> Real {
 ///
 /// The result does not depend on the order of the points (distances and medians only).
 ///
+/// # Algorithm
+/// The density-scale linking and local-density test of the [module docs](self#algorithm),
+/// on a subset above `work_points` ([module docs](self#large-clouds)). Not part of the
+/// paper: Lee 2000 assumes every point belongs to the curve.
+///
 /// # Errors
 /// [`Error::InvalidParameter`] for bad parameters (see [`OutlierParams::validate`]), or when
 /// the cloud cannot be indexed.

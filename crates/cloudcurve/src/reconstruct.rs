@@ -381,6 +381,10 @@ pub fn reconstruct<const D: usize>(
 
 /// [`reconstruct`], reporting the thinning passes and the later stages to `progress`.
 ///
+/// # Algorithm
+/// As [`reconstruct`] (paper §2–§5, with the outlier step and the departures documented
+/// there); `progress` only observes, it never changes the result.
+///
 /// # Errors
 /// As [`reconstruct`].
 pub fn reconstruct_with<const D: usize>(

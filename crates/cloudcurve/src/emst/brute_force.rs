@@ -7,6 +7,8 @@ use crate::point::{dist2, Point};
 /// the test oracle for [`delaunay_kruskal`](super::delaunay_kruskal) and
 /// [`boruvka`](super::boruvka)).
 ///
+/// # Algorithm
+/// Prim from point 0 with a dense `O(n)` array of best distances to the tree (no heap).
 /// Candidate edges are compared by (squared length, smaller index, larger index), the same
 /// strict total order the fast algorithms use, so all three return the same unique tree
 /// whenever the squared lengths are computed exactly (e.g. on integer grids).

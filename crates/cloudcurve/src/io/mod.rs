@@ -238,8 +238,10 @@ pub fn read_points(path: &Path) -> Result<PointTable, ReadError> {
 
 /// Reads a point file; `-` reads standard input (format from [`sniff_format`]).
 ///
+/// # Algorithm
 /// The format comes from the extension ([`format_for_path`]). For a regular file, PLY header
-/// counts are also checked against the file size before reading the body.
+/// counts are also checked against the file size before reading the body. The rows are
+/// parsed by [`read_points_from_with`]. Input handling only, not part of the paper.
 ///
 /// # Errors
 /// A [`ReadError`] naming the file (and line, where there is one): unknown extension, the

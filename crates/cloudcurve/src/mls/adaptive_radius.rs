@@ -122,7 +122,10 @@ fn top_two_eigenvalues<const D: usize>(cov: &[[Real; D]; D]) -> (Real, Real) {
 /// Algorithm 2: starting from `h_start` (`H₀` in the first pass), collect (Algorithm 1) and grow `H` by `ε_h` **while**
 /// `ρ < ρ₀`.
 ///
-/// The printed loop says `until ρ < ρ₀`; the text ("expand the region until the region has a
+/// # Algorithm
+/// Paper §3, Algorithm 2 (the correlation `ρ` computed from the neighbourhood's principal
+/// moments, [`correlation_from_eigenvalues`]), over neighbourhoods collected by Algorithm 1.
+/// Departure: the printed loop says `until ρ < ρ₀`; the text ("expand the region until the region has a
 /// certain large ρ") and Fig. 7 say the opposite, which is what is implemented (DESIGN §1.4).
 /// The search also stops at `h_max` or once `max_neighbours` points are collected, so every
 /// point terminates; such points are reported as `capped`. The collection is incremental, so

@@ -360,6 +360,10 @@ pub fn thin<const D: usize>(points: &[Point<D>], params: &ThinParams) -> Result<
 
 /// [`thin`], reporting each pass to `progress` (one unit per point).
 ///
+/// # Algorithm
+/// As [`thin`] (paper §2–§4, iterated as in §3 Fig. 9, with the warm-started radius search
+/// documented there); `progress` only observes, it never changes the result.
+///
 /// # Errors
 /// As [`thin`].
 pub fn thin_with<const D: usize>(
