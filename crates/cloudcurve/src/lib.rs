@@ -46,6 +46,30 @@
 //! Where we depart from the printed paper (each item documents it at the place): the weight's
 //! `r` is a distance; Algorithm 2 grows `H` *while* `ρ < ρ₀`; regressions are orthogonal
 //! (principal axes) rather than `y = ax + b` / `z = Ax + By + C`.
+//!
+//! ## Figures of each stage
+//!
+//! What the example at the top does, on 800 points of the same seeded spiral and of a 3D helix
+//! (top, front and side views plus an isometric one): (a) the input cloud, (b) the thin cloud
+//! after the MLS passes, (c) the ordered points, (d) the fitted B-spline over the input — as
+//! in the paper's Figs. 13–16. The figures are made by [`plot::render_svg`] (see also
+//! [`reconstruct::Reconstruction::figure_svg`], which overlays every layer in one picture) and
+//! regenerated with `cargo run --release -p cloudcurve --example figures`; they are inlined
+//! from `docs/figures/`.
+//!
+#![doc = "<style>.cloudcurve-figures { display: grid; grid-template-columns: repeat(2, minmax(0, 1fr)); gap: 8px; } .cloudcurve-figures svg { width: 100%; height: auto; border: 1px solid #ddd; }</style>"]
+#![doc = "<div class=\"cloudcurve-figures\">"]
+#![doc = include_str!("../docs/figures/spiral-input.svg")]
+#![doc = include_str!("../docs/figures/spiral-thin.svg")]
+#![doc = include_str!("../docs/figures/spiral-ordered.svg")]
+#![doc = include_str!("../docs/figures/spiral-curve.svg")]
+#![doc = include_str!("../docs/figures/helix-input.svg")]
+#![doc = include_str!("../docs/figures/helix-thin.svg")]
+#![doc = include_str!("../docs/figures/helix-ordered.svg")]
+#![doc = include_str!("../docs/figures/helix-curve.svg")]
+#![doc = "</div>"]
+#![doc = ""]
+//!
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]
 #![deny(rustdoc::broken_intra_doc_links)]
