@@ -23,6 +23,15 @@
 //! let r = cloud.mean_half_thickness;
 //! let err = compare_polylines(&rec.samples, rec.closed, &cloud.centre, cloud.closed, r);
 //! assert!(err.hausdorff < r && err.mean_distance < 0.3 * r);
+//!
+//! // The fitted B-spline itself: evaluate it anywhere on its domain.
+//! let curve = rec.curve();
+//! let (u0, u1) = curve.domain();
+//! let mid = curve.evaluate(0.5 * (u0 + u1));
+//! let (_, _, distance) = curve.project(&mid);
+//! assert!(distance < 1e-6, "a point of the curve lies on the curve");
+//! let start = curve.evaluate(u0); // the first of `rec.samples`
+//! assert!((start[0] - rec.samples[0][0]).hypot(start[1] - rec.samples[0][1]) < 1e-9);
 //! # Ok::<(), cloudcurve::Error>(())
 //! ```
 //!
