@@ -230,6 +230,9 @@ impl PointTable {
 
 /// Reads a point file with the default [`ReadOptions`]; `-` reads standard input.
 ///
+/// # Algorithm
+/// As [`read_points_with`] (input handling, not part of the paper).
+///
 /// # Errors
 /// See [`read_points_with`].
 pub fn read_points(path: &Path) -> Result<PointTable, ReadError> {
@@ -265,6 +268,9 @@ pub fn read_points_with(path: &Path, options: &ReadOptions) -> Result<PointTable
 
 /// Reads points in `format` from `reader` with the default [`ReadOptions`].
 ///
+/// # Algorithm
+/// As [`read_points_from_with`] (input handling, not part of the paper).
+///
 /// # Errors
 /// See [`read_points_from_with`].
 pub fn read_points_from<R: BufRead>(
@@ -276,6 +282,10 @@ pub fn read_points_from<R: BufRead>(
 }
 
 /// Reads points in `format` from `reader`; `source_name` is what errors call the input.
+///
+/// # Algorithm
+/// Input handling, not part of the paper: text is read line by line under the text rules
+/// below; PLY (ASCII or binary) by its header, then the `vertex` rows under the PLY rules.
 ///
 /// # Text rules
 /// - 2, 3 or 6 numeric columns (`x y`, `x y z`, `x y z nx ny nz`), the same on every row;
@@ -337,6 +347,10 @@ pub fn read_points_from_with<R: BufRead>(
 
 /// Reads points from `reader`, telling the format from the first bytes ([`sniff_format`]),
 /// as [`read_points`] does for standard input.
+///
+/// # Algorithm
+/// [`sniff_format`] on the buffered first bytes, then [`read_points_from_with`] (input
+/// handling, not part of the paper).
 ///
 /// # Errors
 /// As [`read_points_from_with`].
