@@ -133,17 +133,21 @@ impl<const D: usize> Walker<'_, D> {
     }
 
     /// Where a walk ending at this step ends: of the points the step consumed ahead of its
-    /// centre (`self.ahead`) that are not stragglers, the one furthest ahead after skipping the
-    /// furthest 1/[`END_QUANTILE_SKIP`] (so a lone stray point among many cannot set the end);
-    /// `None` when there is none.
+    /// centre (`self.ahead`), the one furthest ahead after skipping the furthest
+    /// 1/[`END_QUANTILE_SKIP`] (so a lone stray point among many cannot set the end), passing
+    /// over stragglers to the next nearer one; `None` when there is none. Supports are looked
+    /// up only for the points passed over, so a step costs one or two support queries.
     fn end_point(&mut self, reference: usize) -> Option<Point<D>> {
         let mut ahead = std::mem::take(&mut self.ahead);
-        ahead.retain(|&(_, j)| !self.straggler(reference, j));
         ahead.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-        let end = ahead
-            .len()
-            .checked_sub(1 + ahead.len() / END_QUANTILE_SKIP)
-            .map(|k| self.pts[ahead[k].1]);
+        let top = ahead.len().checked_sub(1 + ahead.len() / END_QUANTILE_SKIP);
+        let end = top.and_then(|top| {
+            ahead[..=top]
+                .iter()
+                .rev()
+                .find(|&&(_, j)| !self.straggler(reference, j))
+                .map(|&(_, j)| self.pts[j])
+        });
         self.ahead = ahead;
         end
     }
