@@ -189,30 +189,17 @@ fn kth_distances<const D: usize>(
 }
 
 /// Marks the points of components with fewer than `min_size` points, where points closer than
-/// `link` are joined (the EMST cut at longer edges).
+/// `link` are joined ([`crate::reconstruct::components`]: the EMST cut at longer edges).
 fn small_components<const D: usize>(points: &[Point<D>], link: Real, min_size: usize) -> Vec<bool> {
-    let n = points.len();
-    let emst = crate::emst::Emst::new(points);
-    let mut parent: Vec<u32> = (0..n as u32).collect();
-    fn find(parent: &mut [u32], mut i: u32) -> u32 {
-        while parent[i as usize] != i {
-            parent[i as usize] = parent[parent[i as usize] as usize];
-            i = parent[i as usize];
-        }
-        i
-    }
-    for e in emst.edges().iter().filter(|e| e.length <= link) {
-        let (a, b) = (find(&mut parent, e.a), find(&mut parent, e.b));
-        if a != b {
-            parent[a.max(b) as usize] = a.min(b);
+    let mut small = vec![false; points.len()];
+    for part in crate::reconstruct::components(points, link) {
+        if part.len() < min_size {
+            for i in part {
+                small[i as usize] = true;
+            }
         }
     }
-    let mut size = vec![0usize; n];
-    let roots: Vec<u32> = (0..n as u32).map(|i| find(&mut parent, i)).collect();
-    for &r in &roots {
-        size[r as usize] += 1;
-    }
-    roots.iter().map(|&r| size[r as usize] < min_size).collect()
+    small
 }
 
 /// Marks the points whose `d_k` exceeds `factor ×` the median `d_k` of the other points within

@@ -399,6 +399,27 @@ pub(crate) fn utc_date(seconds: i64) -> (i64, u32, u32, u32, u32, u32) {
     (year, month, day, secs / 3600, secs / 60 % 60, secs % 60)
 }
 
+/// A closed, non-planar quadratic test curve (a wavy circle, 14 control points) shared by the
+/// tests of the CAD writers.
+#[cfg(test)]
+pub(crate) fn closed_3d_test_curve() -> crate::bspline::BSpline<3> {
+    use crate::bspline::{fit, FitParams};
+    let pts: Vec<crate::point::Point<3>> = (0..60)
+        .map(|i| {
+            let a = i as Real / 60.0 * std::f64::consts::TAU;
+            [a.cos(), a.sin(), 0.3 * (2.0 * a).cos()]
+        })
+        .collect();
+    fit(
+        &pts,
+        &FitParams::default()
+            .with_closed(true)
+            .with_control_points(Some(14)),
+    )
+    .unwrap()
+    .curve
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -440,20 +440,7 @@ mod tests {
 
     #[test]
     fn closed_3d_curve_is_written_clamped_and_not_planar() {
-        let pts: Vec<Point<3>> = (0..60)
-            .map(|i| {
-                let a = i as Real / 60.0 * std::f64::consts::TAU;
-                [a.cos(), a.sin(), 0.3 * (2.0 * a).cos()]
-            })
-            .collect();
-        let c = fit(
-            &pts,
-            &FitParams::default()
-                .with_closed(true)
-                .with_control_points(Some(14)),
-        )
-        .unwrap()
-        .curve;
+        let c = super::super::cad::closed_3d_test_curve();
         let text = write(&c);
         let tags = parse(&text);
         let (degree, flags, knots, cps) = spline(&tags);

@@ -340,20 +340,7 @@ mod tests {
 
     #[test]
     fn closed_spatial_curve_flags() {
-        let pts: Vec<Point<3>> = (0..60)
-            .map(|i| {
-                let a = i as Real / 60.0 * std::f64::consts::TAU;
-                [a.cos(), a.sin(), 0.3 * (2.0 * a).cos()]
-            })
-            .collect();
-        let c = fit(
-            &pts,
-            &FitParams::default()
-                .with_closed(true)
-                .with_control_points(Some(14)),
-        )
-        .unwrap()
-        .curve;
+        let c = super::super::cad::closed_3d_test_curve();
         let f = entity(&write(&c, &CadHeader::default()));
         assert_eq!(&f[3..7], ["0", "1", "1", "0"]);
         let n = f.len();

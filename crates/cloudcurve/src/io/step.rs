@@ -127,8 +127,7 @@ pub fn write_step<const D: usize>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::bspline::{fit, FitParams};
-    use crate::point::{Point, Real};
+    use crate::point::Real;
     use std::collections::HashMap;
 
     fn write<const D: usize>(c: &BSpline<D>) -> String {
@@ -166,20 +165,7 @@ mod tests {
 
     #[test]
     fn every_reference_resolves_and_the_curve_reads_back() {
-        let pts: Vec<Point<3>> = (0..60)
-            .map(|i| {
-                let a = i as Real / 60.0 * std::f64::consts::TAU;
-                [a.cos(), a.sin(), 0.3 * (2.0 * a).cos()]
-            })
-            .collect();
-        let c = fit(
-            &pts,
-            &FitParams::default()
-                .with_closed(true)
-                .with_control_points(Some(14)),
-        )
-        .unwrap()
-        .curve;
+        let c = super::super::cad::closed_3d_test_curve();
         let text = write(&c);
         assert!(
             text.starts_with("ISO-10303-21;\nHEADER;\n") && text.ends_with("END-ISO-10303-21;\n")
