@@ -102,6 +102,8 @@ pub mod point;
 pub mod progress;
 pub mod reconstruct;
 pub mod rng;
+pub mod stats;
+pub mod subset;
 
 pub use error::{Error, Result};
 pub use point::{Point, Real};

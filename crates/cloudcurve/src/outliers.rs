@@ -42,6 +42,7 @@
 use crate::error::{Error, Result};
 use crate::neighbours::NeighbourIndex;
 use crate::point::{Point, Real};
+use crate::subset::Subset;
 use rayon::prelude::*;
 use serde::Serialize;
 
@@ -152,21 +153,14 @@ impl OutlierRejection {
         }
     }
 
+    /// The input points that were kept, as a subset of the `n` input points.
+    pub fn kept_subset(&self, n: usize) -> Subset {
+        Subset::without(&self.rejected, n)
+    }
+
     /// The points that were kept, in input order.
     pub fn kept<const D: usize>(&self, points: &[Point<D>]) -> Vec<Point<D>> {
-        if self.rejected.is_empty() {
-            return points.to_vec();
-        }
-        let mut out = Vec::with_capacity(points.len() - self.rejected.len());
-        let mut next = self.rejected.iter().peekable();
-        for (i, p) in points.iter().enumerate() {
-            if next.peek().is_some_and(|&&r| r as usize == i) {
-                next.next();
-            } else {
-                out.push(*p);
-            }
-        }
-        out
+        self.kept_subset(points.len()).gather(points)
     }
 }
 
@@ -189,10 +183,10 @@ fn kth_distances<const D: usize>(
 }
 
 /// Marks the points of components with fewer than `min_size` points, where points closer than
-/// `link` are joined ([`crate::reconstruct::components`]: the EMST cut at longer edges).
+/// `link` are joined ([`crate::emst::components`]: the EMST cut at longer edges).
 fn small_components<const D: usize>(points: &[Point<D>], link: Real, min_size: usize) -> Vec<bool> {
     let mut small = vec![false; points.len()];
-    for part in crate::reconstruct::components(points, link) {
+    for part in crate::emst::components(points, link) {
         if part.len() < min_size {
             for i in part {
                 small[i as usize] = true;
@@ -222,20 +216,9 @@ fn locally_sparse<const D: usize>(
                     buf.push(d[j]);
                 }
             });
-            if buf.is_empty() {
-                return false;
-            }
-            let mid = buf.len() / 2;
-            let local = *buf.select_nth_unstable_by(mid, |a, b| a.total_cmp(b)).1;
-            d[i] > factor * local.max(floor)
+            crate::stats::median_in_place(buf).is_some_and(|local| d[i] > factor * local.max(floor))
         })
         .collect()
-}
-
-fn median(values: &[Real]) -> Real {
-    let mut v = values.to_vec();
-    let mid = v.len() / 2;
-    *v.select_nth_unstable_by(mid, |a, b| a.total_cmp(b)).1
 }
 
 /// Finds the scattered outliers of `points` (see the [module docs](self)). `work_points` is the
@@ -260,15 +243,11 @@ pub fn reject_outliers<const D: usize>(
     if !params.enabled || points.len() < 4 * params.k {
         return Ok(OutlierRejection::skipped(params));
     }
-    let subset: Option<Vec<usize>> = (points.len() > work_points.max(4 * params.k))
-        .then(|| crate::mls::thinning::working_subset(points, work_points.max(4 * params.k)));
-    let sample: Vec<Point<D>> = match &subset {
-        Some(s) => s.iter().map(|&i| points[i]).collect(),
-        None => points.to_vec(),
-    };
+    let work = crate::subset::working_subset(points, work_points.max(4 * params.k));
+    let sample: Vec<Point<D>> = work.gather(points);
     let index = NeighbourIndex::new(&sample)?;
     let d = kth_distances(&index, &sample, params.k);
-    let med = median(&d);
+    let med = crate::stats::median_or(&d, Real::NAN);
     if med.is_nan() || med <= 0.0 {
         return Ok(OutlierRejection::skipped(params));
     }
@@ -279,42 +258,41 @@ pub fn reject_outliers<const D: usize>(
     for (out, s) in isolated.iter_mut().zip(&sparse) {
         *out |= *s;
     }
-    let rejected: Vec<u32> = match &subset {
-        None => (0..points.len())
+    let rejected: Vec<u32> = if work.is_all() {
+        (0..points.len())
             .filter(|&i| isolated[i])
             .map(|i| i as u32)
-            .collect(),
-        Some(subset) => {
-            // Points of the subset answer for themselves; every other point is judged by the
-            // nearest subset point that was kept.
-            let (kept, kept_d): (Vec<Point<D>>, Vec<Real>) = sample
-                .iter()
-                .zip(&d)
-                .zip(&isolated)
-                .filter(|&(_, &out)| !out)
-                .map(|((p, &di), _)| (*p, di))
-                .unzip();
-            let kept_index = NeighbourIndex::new(&kept)?;
-            let t2 = threshold * threshold;
-            let mut flags = vec![2u8; points.len()];
-            for (&i, &out) in subset.iter().zip(&isolated) {
-                flags[i] = u8::from(out);
-            }
-            flags.par_iter_mut().enumerate().for_each(|(i, flag)| {
-                if *flag == 2 {
-                    *flag = u8::from(kept_index.nearest_one(&points[i]).is_none_or(|(q, d2)| {
-                        let near = NEAREST_FACTOR * kept_d[q];
-                        d2 > t2 || d2 > near * near
-                    }));
-                }
-            });
-            flags
-                .iter()
-                .enumerate()
-                .filter(|(_, &f)| f == 1)
-                .map(|(i, _)| i as u32)
-                .collect()
+            .collect()
+    } else {
+        // Points of the subset answer for themselves; every other point is judged by the
+        // nearest subset point that was kept.
+        let (kept, kept_d): (Vec<Point<D>>, Vec<Real>) = sample
+            .iter()
+            .zip(&d)
+            .zip(&isolated)
+            .filter(|&(_, &out)| !out)
+            .map(|((p, &di), _)| (*p, di))
+            .unzip();
+        let kept_index = NeighbourIndex::new(&kept)?;
+        let t2 = threshold * threshold;
+        let mut flags = vec![2u8; points.len()];
+        for (i, &out) in work.iter().zip(&isolated) {
+            flags[i] = u8::from(out);
         }
+        flags.par_iter_mut().enumerate().for_each(|(i, flag)| {
+            if *flag == 2 {
+                *flag = u8::from(kept_index.nearest_one(&points[i]).is_none_or(|(q, d2)| {
+                    let near = NEAREST_FACTOR * kept_d[q];
+                    d2 > t2 || d2 > near * near
+                }));
+            }
+        });
+        flags
+            .iter()
+            .enumerate()
+            .filter(|(_, &f)| f == 1)
+            .map(|(i, _)| i as u32)
+            .collect()
     };
     Ok(OutlierRejection {
         applied: true,

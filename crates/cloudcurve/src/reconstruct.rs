@@ -1,6 +1,7 @@
 //! The whole pipeline: cloud → thin cloud → ordered points → B-spline (paper §2–§5).
 
 use crate::bspline::{fit, BSpline, Fit, FitParams, ToleranceCriterion};
+pub use crate::emst::components;
 use crate::error::{Error, Result};
 use crate::mls::{thin_with, ThinParams, Thinning};
 use crate::ordering::{order, OrderParams, Ordering};
@@ -294,43 +295,6 @@ fn check_single_component<const D: usize>(
     Err(Error::NotCurveLike { reason })
 }
 
-/// The pieces of `points` when points closer than `link` are joined (the EMST cut at longer
-/// edges), largest first; equal sizes by their smallest index. Each piece lists its point
-/// indices ascending.
-pub fn components<const D: usize>(points: &[Point<D>], link: Real) -> Vec<Vec<u32>> {
-    let n = points.len();
-    let emst = crate::emst::Emst::new(points);
-    let mut parent: Vec<usize> = (0..n).collect();
-    fn find(parent: &mut [usize], mut i: usize) -> usize {
-        while parent[i] != i {
-            parent[i] = parent[parent[i]];
-            i = parent[i];
-        }
-        i
-    }
-    for e in emst.edges().iter().filter(|e| e.length <= link) {
-        let (a, b) = (
-            find(&mut parent, e.a as usize),
-            find(&mut parent, e.b as usize),
-        );
-        if a != b {
-            parent[a.max(b)] = a.min(b);
-        }
-    }
-    // Roots are the smallest index of their piece, so a BTreeMap keyed by root lists pieces
-    // by smallest index; a stable sort by size then gives the documented order.
-    let mut pieces = std::collections::BTreeMap::<usize, Vec<u32>>::new();
-    for i in 0..n {
-        pieces
-            .entry(find(&mut parent, i))
-            .or_default()
-            .push(i as u32);
-    }
-    let mut pieces: Vec<Vec<u32>> = pieces.into_values().collect();
-    pieces.sort_by_key(|p| std::cmp::Reverse(p.len()));
-    pieces
-}
-
 /// "812, 640, 12, …": the sizes of the first five pieces.
 fn sizes_text(parts: &[Vec<u32>]) -> String {
     let shown: Vec<String> = parts.iter().take(5).map(|p| p.len().to_string()).collect();
@@ -455,10 +419,7 @@ pub fn reconstruct_with<const D: usize>(
     // ORDER_POINTS of its points: the walk and the fit points need the thin curve's shape, and
     // at that density its centroids are already far below the cloud's residual.
     let mut order_subset: Vec<u32> = if thinning.points.len() > ORDER_POINTS {
-        crate::mls::thinning::working_subset(&thinning.points, ORDER_POINTS)
-            .into_iter()
-            .map(|i| i as u32)
-            .collect()
+        crate::subset::working_subset(&thinning.points, ORDER_POINTS).to_vec()
     } else {
         Vec::new()
     };

@@ -12,6 +12,7 @@
 mod boruvka;
 #[cfg(any(test, feature = "test-utils"))]
 mod brute_force;
+mod components;
 mod delaunay_kruskal;
 mod kdtree;
 #[cfg(test)]
@@ -21,6 +22,7 @@ mod union_find;
 pub use boruvka::boruvka;
 #[cfg(any(test, feature = "test-utils"))]
 pub use brute_force::brute_force_prim;
+pub use components::components;
 pub use delaunay_kruskal::delaunay_kruskal;
 
 use crate::point::{Point, Real};

@@ -10,6 +10,8 @@ use crate::emst::Emst;
 use crate::error::{Error, Result};
 use crate::neighbours::{median_kth_neighbour_distance, NeighbourIndex};
 use crate::point::{Aabb, Point, Real};
+use crate::stats::median_or;
+use crate::subset::{hash_sample, working_subset, Subset};
 use rayon::prelude::*;
 use serde::Serialize;
 use std::sync::Mutex;
@@ -141,9 +143,9 @@ pub struct Thinning<const D: usize> {
     /// Estimated mean half-thickness of the input: twice the median first-pass `ε*` (for
     /// points uniform across a band of half-width r the mean offset is r/2).
     pub half_thickness: Real,
-    /// Indices of the working subset (see [`ThinParams::work_points`]), ascending; empty when
-    /// every point was used.
-    pub work: Vec<u32>,
+    /// The working subset of the thinned points (see [`ThinParams::work_points`]; every point
+    /// of a small cloud).
+    pub work: Subset,
 }
 
 /// One scratch collector per rayon worker, so that the per-point work allocates nothing.
@@ -199,14 +201,10 @@ fn pilot_h0<const D: usize>(
         // Heavy duplication: fall back to a share of the extent.
         return (diagonal / 100.0).max(Real::MIN_POSITIVE);
     }
-    let threshold = if n <= PILOT_POINTS {
-        u64::MAX
-    } else {
-        (u64::MAX / n as u64) * PILOT_POINTS as u64
+    let chosen: Vec<usize> = match hash_sample(points, PILOT_POINTS) {
+        Some(c) => c.into_iter().map(|i| i as usize).collect(),
+        None => (0..n).collect(),
     };
-    let chosen: Vec<usize> = (0..n)
-        .filter(|&i| coordinate_hash(&points[i]) <= threshold)
-        .collect();
     let search = RadiusSearch {
         h0: d10,
         eps_h: (0.5 * d10).max(least_eps_h(d10, h_max)),
@@ -223,7 +221,7 @@ fn pilot_h0<const D: usize>(
             ball_radius_from_sorted(points, &points[i], &sorted, &search, d10).h
         })
         .collect();
-    (PILOT_SHARE * median(radii)).max(d10)
+    (PILOT_SHARE * median_or(&radii, 0.0)).max(d10)
 }
 
 /// The smallest increment that grows `H` from `h0` to `h_max` in at most
@@ -249,46 +247,6 @@ fn resolve_eps_h(given: Option<Real>, h0: Real, h_max: Real) -> Result<Real> {
         Some(eps) => Ok(eps),
         None => Ok((0.25 * h0).max(least)),
     }
-}
-
-/// A hash of a point's coordinate bits (SplitMix64 finaliser over each coordinate).
-fn coordinate_hash<const D: usize>(p: &Point<D>) -> u64 {
-    let mut h: u64 = 0x9E37_79B9_7F4A_7C15;
-    for c in p {
-        let mut z = h ^ (c + 0.0).to_bits();
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        h = z ^ (z >> 31);
-    }
-    h
-}
-
-/// Indices (ascending) of an order-independent subsample of about `target` points: those
-/// whose coordinate hash falls below `target / n` of the hash range. All points when
-/// `n ≤ target`.
-pub(crate) fn working_subset<const D: usize>(points: &[Point<D>], target: usize) -> Vec<usize> {
-    let n = points.len();
-    if n <= target {
-        return (0..n).collect();
-    }
-    let threshold = (u64::MAX / n as u64) * target as u64;
-    let chosen: Vec<usize> = (0..n)
-        .filter(|&i| coordinate_hash(&points[i]) <= threshold)
-        .collect();
-    if chosen.len() < 3 {
-        (0..n).collect()
-    } else {
-        chosen
-    }
-}
-
-fn median(mut v: Vec<Real>) -> Real {
-    if v.is_empty() {
-        return 0.0;
-    }
-    let mid = v.len() / 2;
-    v.select_nth_unstable_by(mid, |a, b| a.total_cmp(b));
-    v[mid]
 }
 
 fn invalid(name: &'static str, value: Real, reason: &str) -> Error {
@@ -418,12 +376,12 @@ pub fn thin_with<const D: usize>(
     // The working subset: every point when the cloud is small, else an order-independent
     // subsample of about `work_points` that carries the EMST and the neighbourhoods.
     let work = working_subset(points, params.work_points);
-    let full = work.len() == n;
+    let full = work.is_all();
     let work_of: Vec<u32> = if full {
         Vec::new()
     } else {
         let mut w = vec![u32::MAX; n];
-        for (k, &i) in work.iter().enumerate() {
+        for (k, i) in work.iter().enumerate() {
             w[i] = k as u32;
         }
         w
@@ -432,7 +390,7 @@ pub fn thin_with<const D: usize>(
     let h0 = match params.h0 {
         Some(h) => h,
         None => {
-            let wpts: Vec<Point<D>> = work.iter().map(|&i| points[i]).collect();
+            let wpts: Vec<Point<D>> = work.gather(points);
             let windex = NeighbourIndex::new(&wpts)?;
             pilot_h0(&wpts, &windex, params, h_max, diagonal)
         }
@@ -479,7 +437,7 @@ pub fn thin_with<const D: usize>(
         let wpos: Vec<Point<D>> = if full {
             current.clone()
         } else {
-            work.iter().map(|&i| current[i]).collect()
+            work.gather(&current)
         };
         let seeds = if full {
             None
@@ -506,7 +464,7 @@ pub fn thin_with<const D: usize>(
         let work_steps: Vec<_> = (0..wp.len())
             .into_par_iter()
             .map(|k| {
-                let i = if full { k } else { work[k] };
+                let i = work.parent(k);
                 if full && k % PROGRESS_CHUNK == PROGRESS_CHUNK - 1 {
                     progress.advance(PROGRESS_CHUNK as u64);
                 }
@@ -546,7 +504,7 @@ pub fn thin_with<const D: usize>(
             .iter()
             .map(|s| s.0.map(|st| st.error).unwrap_or(0.0))
             .collect();
-        let median_error = median(errors.clone());
+        let median_error = median_or(&errors, 0.0);
         if pass == 1 {
             half_thickness = 2.0 * median_error;
             if params.tolerance.is_none() {
@@ -573,9 +531,12 @@ pub fn thin_with<const D: usize>(
             moved,
             median_error,
             max_error: errors.iter().copied().fold(0.0, Real::max),
-            median_radius: median(steps.iter().map(|s| s.1.h).collect()),
+            median_radius: median_or(&steps.iter().map(|s| s.1.h).collect::<Vec<_>>(), 0.0),
             capped,
-            median_neighbours: median(steps.iter().map(|s| s.2 as Real).collect()) as usize,
+            median_neighbours: median_or(
+                &steps.iter().map(|s| s.2 as Real).collect::<Vec<_>>(),
+                0.0,
+            ) as usize,
         });
         current = next;
         if moved == 0 {
@@ -590,10 +551,6 @@ pub fn thin_with<const D: usize>(
         params: resolved,
         spacing,
         half_thickness,
-        work: if full {
-            Vec::new()
-        } else {
-            work.iter().map(|&i| i as u32).collect()
-        },
+        work,
     })
 }
