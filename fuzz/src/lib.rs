@@ -480,16 +480,7 @@ impl Params {
                 .work_points
                 .map_or(d.work_points, |w| usize::from(w % 400)),
         };
-        ReconstructParams {
-            thin,
-            order_h: self.order_h.resolve(diagonal),
-            seed: self.seed,
-            degree: self.degree.map_or(2, |p| usize::from(p % 7)),
-            control_points: self.control_points.map(usize::from),
-            fit_tolerance: self.fit_tolerance.resolve(diagonal),
-            closed: self.closed,
-            samples: self.samples.map_or(50, |s| usize::from(s % 600)),
-        }
+        ReconstructParams::default().with_thin(thin).with_order_h(self.order_h.resolve(diagonal)).with_seed(self.seed).with_degree(self.degree.map_or(2, |p| usize::from(p % 7))).with_control_points(self.control_points.map(usize::from)).with_fit_tolerance(self.fit_tolerance.resolve(diagonal)).with_closed(self.closed).with_samples(self.samples.map_or(50, |s| usize::from(s % 600)))
     }
 }
 

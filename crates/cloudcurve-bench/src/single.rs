@@ -123,10 +123,7 @@ pub fn run(job: &SingleJob) -> Result<SingleResult> {
 }
 
 fn run_d<const D: usize>(job: &SingleJob, pts: Vec<Point<D>>, read: Cost) -> Result<SingleResult> {
-    let params = ReconstructParams {
-        seed: job.seed,
-        ..ReconstructParams::default()
-    };
+    let params = ReconstructParams::default().with_seed(job.seed);
     let (rec, reconstruct_cost) = timed(|| reconstruct(&pts, &params));
     let rec = rec.context("reconstruct")?;
     let peak_rss_reconstruct = peak_rss_bytes();
@@ -151,6 +148,7 @@ fn run_d<const D: usize>(job: &SingleJob, pts: Vec<Point<D>>, read: Cost) -> Res
         .map(|p| std::array::from_fn(|k| p[k] - centre[k]))
         .collect();
     let mut passes: Vec<PassCost> = rec
+        .cloud
         .thinning
         .passes
         .iter()
@@ -179,24 +177,24 @@ fn run_d<const D: usize>(job: &SingleJob, pts: Vec<Point<D>>, read: Cost) -> Res
 
     let order_params = OrderParams {
         seed: job.seed,
-        ..OrderParams::new(rec.params.h)
+        ..OrderParams::new(rec.cloud.params.h)
     };
-    let (o, ordering) = timed(|| order(&rec.thinning.points, &order_params));
+    let (o, ordering) = timed(|| order(&rec.cloud.thinning.points, &order_params));
     o.context("ordering alone")?;
     let fit_params = FitParams {
-        degree: rec.params.degree,
+        degree: rec.curve.params.degree,
         control_points: None,
-        tolerance: rec.params.fit_tolerance,
-        closed: rec.closed,
+        tolerance: rec.curve.params.fit_tolerance,
+        closed: rec.curve.closed,
         ..FitParams::default()
     };
-    let (f, fit_cost) = timed(|| fit(&rec.ordering.fit_points, &fit_params));
+    let (f, fit_cost) = timed(|| fit(&rec.curve.ordering.fit_points, &fit_params));
     f.context("fit alone")?;
 
     let truth = read_points(&job.truth)?.points::<D>();
     let cmp = compare_polylines(
-        &rec.samples,
-        rec.closed,
+        &rec.curve.samples,
+        rec.curve.closed,
         &truth,
         job.truth_closed,
         job.half_thickness,
@@ -217,9 +215,9 @@ fn run_d<const D: usize>(job: &SingleJob, pts: Vec<Point<D>>, read: Cost) -> Res
         thinning_alone,
         ordering,
         fit: fit_cost,
-        ordered_points: rec.ordering.points.len(),
-        control_points: rec.params.control_points,
-        closed: rec.closed,
+        ordered_points: rec.curve.ordering.points.len(),
+        control_points: rec.curve.params.control_points,
+        closed: rec.curve.closed,
         hausdorff_r: cmp.hausdorff / job.half_thickness,
         mean_r: cmp.mean_distance / job.half_thickness,
         coverage: cmp.coverage,

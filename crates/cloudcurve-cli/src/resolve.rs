@@ -23,27 +23,27 @@ pub fn reconstruct_params(a: &ReconstructArgs) -> Result<ReconstructParams> {
         max_neighbours: a.max_neighbours,
         work_points: a.work_points,
     };
-    Ok(ReconstructParams {
-        thin,
-        order_h: a.h,
-        seed: a.seed,
-        degree: a.degree,
-        control_points: a.control_points,
-        fit_tolerance: a.fit_tolerance,
-        closed: if a.closed {
-            Some(true)
-        } else if a.open {
-            Some(false)
-        } else {
-            None
-        },
-        samples: a.samples,
-        component: a.component,
-        outliers: OutlierParams {
-            enabled: !a.keep_outliers,
-            k: a.outlier_k,
-            factor: a.outlier_factor,
-            local_factor: a.outlier_local_factor,
-        },
-    })
+    let mut p = ReconstructParams::default();
+    p.thin = thin;
+    p.order_h = a.h;
+    p.seed = a.seed;
+    p.degree = a.degree;
+    p.control_points = a.control_points;
+    p.fit_tolerance = a.fit_tolerance;
+    p.closed = if a.closed {
+        Some(true)
+    } else if a.open {
+        Some(false)
+    } else {
+        None
+    };
+    p.samples = a.samples;
+    p.component = a.component;
+    p.outliers = OutlierParams {
+        enabled: !a.keep_outliers,
+        k: a.outlier_k,
+        factor: a.outlier_factor,
+        local_factor: a.outlier_local_factor,
+    };
+    Ok(p)
 }

@@ -78,13 +78,13 @@ impl PyPipe {
     /// The spine curve (``spine.curve``).
     #[getter]
     fn curve(&self) -> Curve {
-        Curve::from(self.pipe.spine.curve().clone())
+        Curve::from(self.pipe.spine.bspline().clone())
     }
 
     /// Whether the spine is closed.
     #[getter]
     fn closed(&self) -> bool {
-        self.pipe.spine.closed
+        self.pipe.spine.curve.closed
     }
 
     /// Length of the spine (of its samples as a polyline).
@@ -96,7 +96,7 @@ impl PyPipe {
     /// Number of input surface points.
     #[getter]
     fn input_points(&self) -> usize {
-        self.pipe.spine.input_points
+        self.pipe.spine.cloud.input_points
     }
 
     /// ``|dist(Pᵢ, spine) − r|`` for every input point, in input order, shape ``(N,)``: the
@@ -215,9 +215,9 @@ impl PyPipe {
             "<cloudcurve.Pipe radius {:.6} ± {:.6}, {} spine of length {:.4}, {} surface points, surface error RMS {:.5}>",
             self.pipe.radius.value,
             self.pipe.radius.uncertainty,
-            if self.pipe.spine.closed { "closed" } else { "open" },
+            if self.pipe.spine.curve.closed { "closed" } else { "open" },
             self.pipe.spine_length(),
-            self.pipe.spine.input_points,
+            self.pipe.spine.cloud.input_points,
             self.pipe.surface_error.rms,
         )
     }

@@ -96,46 +96,46 @@ impl PyReconstruction {
     /// Number of input points.
     #[getter]
     fn input_points(&self) -> usize {
-        with_rec!(&self.rec, r => r.input_points)
+        with_rec!(&self.rec, r => r.cloud.input_points)
     }
 
     /// Whether the curve is closed: detected by the ordering walk (§5) unless
     /// ``closed=True``/``False`` was given.
     #[getter]
     fn closed(&self) -> bool {
-        with_rec!(&self.rec, r => r.closed)
+        with_rec!(&self.rec, r => r.curve.closed)
     }
 
     /// The fitted B-spline (§5; Piegl & Tiller §9.4.1) as a :class:`Curve`.
     #[getter]
     fn curve(&self) -> Curve {
-        with_rec!(&self.rec, r => Curve::from(r.curve().clone()))
+        with_rec!(&self.rec, r => Curve::from(r.bspline().clone()))
     }
 
     /// The curve's degree (``curve.degree``).
     #[getter]
     fn degree(&self) -> usize {
-        with_rec!(&self.rec, r => r.curve().degree())
+        with_rec!(&self.rec, r => r.bspline().degree())
     }
 
     /// The curve's knot vector (``curve.knots``), shape ``(n + degree + 1,)``.
     #[getter]
     fn knots<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
-        with_rec!(&self.rec, r => reals_array(py, r.curve().knots()))
+        with_rec!(&self.rec, r => reals_array(py, r.bspline().knots()))
     }
 
     /// The curve's stored control points (``curve.control_points``), shape ``(n, D)``;
     /// wrapped for a closed curve (the last ``degree`` repeat the first).
     #[getter]
     fn control_points<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        with_rec!(&self.rec, r => points_array(py, r.curve().control_points()))
+        with_rec!(&self.rec, r => points_array(py, r.bspline().control_points()))
     }
 
     /// The curve evaluated at ``samples`` parameters evenly spaced over its domain (both
     /// ends included; for a closed curve the last is the first), shape ``(samples, D)``.
     #[getter]
     fn samples<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        with_rec!(&self.rec, r => points_array(py, &r.samples))
+        with_rec!(&self.rec, r => points_array(py, &r.curve.samples))
     }
 
     /// The curve parameter of each of ``samples``, shape ``(samples,)``:
@@ -143,8 +143,8 @@ impl PyReconstruction {
     #[getter]
     fn sample_parameters<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
         with_rec!(&self.rec, r => {
-            let (a, b) = r.curve().domain();
-            reals_array(py, &sample_parameters(a, b, r.samples.len()))
+            let (a, b) = r.bspline().domain();
+            reals_array(py, &sample_parameters(a, b, r.curve.samples.len()))
         })
     }
 
@@ -152,28 +152,28 @@ impl PyReconstruction {
     /// order, shape ``(N, D)``.
     #[getter]
     fn thin_points<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        with_rec!(&self.rec, r => points_array(py, &r.thinning.points))
+        with_rec!(&self.rec, r => points_array(py, &r.cloud.thinning.points))
     }
 
     /// The thin points the ordering walk visited, in curve order (§5, Fig. 11), shape
     /// ``(M, D)``.
     #[getter]
     fn ordered_points<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        with_rec!(&self.rec, r => points_array(py, &r.ordering.points))
+        with_rec!(&self.rec, r => points_array(py, &r.curve.ordering.points))
     }
 
     /// For each of ``ordered_points``, its index in the input (and in ``thin_points``),
     /// int64, shape ``(M,)``.
     #[getter]
     fn ordered_indices<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
-        with_rec!(&self.rec, r => index_array(py, r.ordering.indices.iter().copied()))
+        with_rec!(&self.rec, r => index_array(py, r.curve.ordering.indices.iter().copied()))
     }
 
     /// The points the B-spline was fitted to, in curve order, shape ``(K, D)``: each the mean
     /// of the thin points around one step of the ordering walk (§5).
     #[getter]
     fn fit_points<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        with_rec!(&self.rec, r => points_array(py, &r.ordering.fit_points))
+        with_rec!(&self.rec, r => points_array(py, &r.curve.ordering.fit_points))
     }
 
     /// Every parameter value used, automatic ones included, as a ``dict`` (the result's
@@ -183,11 +183,7 @@ impl PyReconstruction {
     /// ``control_points_automatic``, ``fit_tolerance``, ``closed_requested``, ``samples``.
     #[getter]
     fn params<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        with_rec!(&self.rec, r => {
-            let v = serde_json::to_value(&r.params)
-                .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
-            json_to_py(py, &v)
-        })
+        with_rec!(&self.rec, r => json_to_py(py, &result_json::parameters(r)))
     }
 
     /// The result's ``"diagnostics"`` as a ``dict``: ``passes`` (per MLS pass: points moved,
@@ -229,11 +225,11 @@ impl PyReconstruction {
         with_rec!(&self.rec, r => format!(
             "<cloudcurve.Reconstruction {}D {} curve: {} input points, {} ordered, degree {}, {} control points>",
             self.dimension(),
-            if r.closed { "closed" } else { "open" },
-            r.input_points,
-            r.ordering.points.len(),
-            r.curve().degree(),
-            r.params.control_points,
+            if r.curve.closed { "closed" } else { "open" },
+            r.cloud.input_points,
+            r.curve.ordering.points.len(),
+            r.bspline().degree(),
+            r.curve.params.control_points,
         ))
     }
 }
@@ -282,18 +278,17 @@ fn params_from_keywords(
         max_neighbours,
         work_points,
     };
-    Ok(ReconstructParams {
-        thin,
-        order_h: h,
-        seed,
-        degree,
-        control_points,
-        fit_tolerance,
-        closed,
-        samples,
-        component,
-        outliers,
-    })
+    Ok(ReconstructParams::default()
+        .with_thin(thin)
+        .with_order_h(h)
+        .with_seed(seed)
+        .with_degree(degree)
+        .with_control_points(control_points)
+        .with_fit_tolerance(fit_tolerance)
+        .with_closed(closed)
+        .with_samples(samples)
+        .with_component(component)
+        .with_outliers(outliers))
 }
 
 /// The pipeline on `points`, without the GIL.

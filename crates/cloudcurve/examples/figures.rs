@@ -19,10 +19,7 @@ const POINTS: usize = 800;
 const SAMPLES: usize = 200;
 
 fn stages<const D: usize>(dir: &Path, name: &str, syn: &Synthetic<D>) {
-    let params = ReconstructParams {
-        samples: SAMPLES,
-        ..Default::default()
-    };
+    let params = ReconstructParams::default().with_samples(SAMPLES);
     let rec = reconstruct(&syn.points, &params).expect("the generated cloud reconstructs");
     let n = syn.points.len();
     let figures = [
@@ -37,29 +34,29 @@ fn stages<const D: usize>(dir: &Path, name: &str, syn: &Synthetic<D>) {
             Figure::new(format!("{name}: (b) thin cloud"))
                 .with_subtitle(format!(
                     "{} MLS passes, H₀ = {:.3}",
-                    rec.thinning.passes.len(),
-                    rec.params.thin.h0
+                    rec.cloud.thinning.passes.len(),
+                    rec.cloud.params.thin.h0
                 ))
-                .with_thin(&rec.thinning.points),
+                .with_thin(&rec.cloud.thinning.points),
         ),
         (
             "ordered",
             Figure::new(format!("{name}: (c) ordered points"))
-                .with_subtitle(format!("h = {:.3}", rec.params.h))
-                .with_ordered(&rec.ordering.points)
-                .with_closed(rec.closed),
+                .with_subtitle(format!("h = {:.3}", rec.cloud.params.h))
+                .with_ordered(&rec.curve.ordering.points)
+                .with_closed(rec.curve.closed),
         ),
         (
             "curve",
             Figure::new(format!("{name}: (d) fitted B-spline"))
                 .with_subtitle(format!(
                     "{} control points, {}",
-                    rec.params.control_points,
-                    if rec.closed { "closed" } else { "open" }
+                    rec.curve.params.control_points,
+                    if rec.curve.closed { "closed" } else { "open" }
                 ))
                 .with_input(&syn.points)
-                .with_curve(&rec.samples)
-                .with_closed(rec.closed),
+                .with_curve(&rec.curve.samples)
+                .with_closed(rec.curve.closed),
         ),
     ];
     for (stage, figure) in &figures {

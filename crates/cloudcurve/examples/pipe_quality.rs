@@ -40,8 +40,8 @@ fn main() {
                         Ok(p) => {
                             let truth = supported_span(&s.centre, s.closed, &s.points);
                             let c = compare_polylines(
-                                &p.spine.samples,
-                                p.spine.closed,
+                                &p.spine.curve.samples,
+                                p.spine.curve.closed,
                                 truth,
                                 s.closed,
                                 r,
@@ -52,10 +52,10 @@ fn main() {
                                 100.0 * p.radius.uncertainty / r,
                                 c.hausdorff / r,
                                 c.mean_distance / r,
-                                if p.spine.closed == s.closed { "yes" } else { "**no**" },
+                                if p.spine.curve.closed == s.closed { "yes" } else { "**no**" },
                                 p.surface_error.mean / applied,
                                 p.surface_error.max / r,
-                                p.spine.params.control_points,
+                                p.spine.curve.params.control_points,
                                 t.elapsed().as_secs_f64()
                             );
                         }

@@ -74,13 +74,13 @@ fn row<const D: usize>(
         cloudcurve::io::result_json::write_json(&rec, false, &mut b).unwrap();
         std::fs::write(path, b).unwrap();
     }
-    let c = compare_polylines(&rec.samples, rec.closed, truth, syn.closed, r);
+    let c = compare_polylines(&rec.curve.samples, rec.curve.closed, truth, syn.closed, r);
     println!(
         "| {} | {} | {} | {} | {:.3} | {:.3} | {:.4} | {} | {} | {} | {} | {:.2} |",
         syn.name,
         n,
         thick,
-        if rec.closed == syn.closed {
+        if rec.curve.closed == syn.closed {
             "yes"
         } else {
             "**no**"
@@ -88,10 +88,10 @@ fn row<const D: usize>(
         c.hausdorff / r,
         c.mean_distance / r,
         c.coverage,
-        crossings(&rec.samples, rec.closed),
-        rec.ordering.points.len(),
-        rec.params.control_points,
-        rec.thinning.passes.len(),
+        crossings(&rec.curve.samples, rec.curve.closed),
+        rec.curve.ordering.points.len(),
+        rec.curve.params.control_points,
+        rec.cloud.thinning.passes.len(),
         secs,
     );
 }

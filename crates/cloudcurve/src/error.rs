@@ -44,23 +44,20 @@ pub enum Error {
         /// Number of points.
         points: usize,
     },
-    /// The cloud does not look like a single curve.
-    #[error("the cloud is not curve-like: {reason}")]
-    NotCurveLike {
-        /// Why the diagnostic decided so.
-        reason: String,
-    },
+    /// The cloud does not look like a single curve; the variant says which test failed.
+    #[error("the cloud is not curve-like: {0}")]
+    NotCurveLike(#[from] NotCurveLike),
     /// The surface points do not describe a pipe surface (paper §6): a measured criterion
     /// failed, so no spine is fabricated.
-    #[error("not a pipe surface: {}", not_a_pipe(criterion, *value, comparison, *threshold, reason))]
+    #[error("not a pipe surface: {}", not_a_pipe(criterion, *value, *bound, *threshold, reason))]
     NotAPipe {
         /// Name of the failed criterion (as reported in the diagnostics).
         criterion: &'static str,
-        /// Its measured value.
+        /// Its measured value (NaN for a criterion without a number, such as `spine`).
         value: Real,
-        /// `"<"` or `">"`: how the value compares with the threshold (the failing side); empty
-        /// for a criterion without a number (`spine`: the value is then NaN).
-        comparison: &'static str,
+        /// Which side of the threshold the value had to stay on; `None` for a criterion without
+        /// a number.
+        bound: Option<Bound>,
         /// The threshold it had to meet.
         threshold: Real,
         /// What the failure means for the input.
@@ -68,7 +65,7 @@ pub enum Error {
     },
     /// The B-spline fit failed.
     #[error("curve fit failed: {0}")]
-    Fit(String),
+    Fit(#[from] FitError),
     /// Reading an input file failed.
     #[cfg(feature = "io")]
     #[error(transparent)]
@@ -89,19 +86,170 @@ pub enum Error {
 /// `Result` with the library's [`Error`].
 pub type Result<T, E = Error> = std::result::Result<T, E>;
 
+/// Which side of its threshold a measured criterion must stay on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Bound {
+    /// The value must be at least the threshold.
+    Min,
+    /// The value must be at most the threshold.
+    Max,
+}
+
+impl Bound {
+    /// Whether `value` meets `threshold` on this side.
+    pub fn passes(self, value: Real, threshold: Real) -> bool {
+        match self {
+            Bound::Min => value >= threshold,
+            Bound::Max => value <= threshold,
+        }
+    }
+
+    /// The comparison that a failing value makes with the threshold: `<` for a minimum, `>`
+    /// for a maximum.
+    pub fn failing_sign(self) -> &'static str {
+        match self {
+            Bound::Min => "<",
+            Bound::Max => ">",
+        }
+    }
+}
+
+/// Why [`crate::reconstruct::reconstruct`] found no single curve in a cloud (paper §3 and §5
+/// do not refuse anything; these are the checks we add so that no curve is fabricated).
+///
+/// Each variant carries the measured values, and [`NotCurveLike::options`] names the
+/// command-line options that can help.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum NotCurveLike {
+    /// Most points found no elongated neighbourhood (Algorithm 2 reached its cap before the
+    /// correlation reached `ρ₀`): uniform noise, a blob, a filled region.
+    #[error(
+        "{:.0}% of the points found no elongated neighbourhood (correlation ρ ≥ ρ₀ = {rho0}) \
+         up to H = {h_max:.4} (h-max), so the cloud looks like noise or a filled region rather \
+         than a thick curve; if it is a curve thicker than a fifth of its extent, raise \
+         --h-max or lower --rho0",
+        100.0 * .share
+    )]
+    NotElongated {
+        /// Share of the points whose radius search ended at a cap (0–1).
+        share: Real,
+        /// The correlation threshold `ρ₀`.
+        rho0: Real,
+        /// The cap on the radius.
+        h_max: Real,
+    },
+    /// The thin cloud falls apart into separate parts at gaps wider than the ordering walk
+    /// bridges.
+    #[error(
+        "the cloud falls apart into {} separate parts (sizes {}) with gaps wider than \
+         2h = {link:.4}; reconstruct one part with --component K (0 = the largest, 1 = the \
+         next, …), or raise --h to bridge the gaps",
+        .sizes.len(),
+        sizes_text(.sizes)
+    )]
+    FallsApart {
+        /// The parts' sizes in thin points, largest first.
+        sizes: Vec<usize>,
+        /// The link length `2h`: points closer than this are in one part.
+        link: Real,
+    },
+    /// The ordering walk covered only part of a thin cloud that is one piece: it branches or
+    /// crosses itself.
+    #[error(
+        "the ordering walk reached only {:.0}% of the thin cloud (h = {h:.4}): the cloud \
+         branches or crosses itself, which a single simple curve cannot follow",
+        100.0 * .reached
+    )]
+    WalkIncomplete {
+        /// Share of the thin cloud the walk reached (0–1).
+        reached: Real,
+        /// The ordering radius `h`.
+        h: Real,
+    },
+    /// The ordering left fewer than two points to fit.
+    #[error(
+        "the thin cloud reduced to {ordered} ordered point(s) with h = {h}; the cloud may be \
+         too small or h too large"
+    )]
+    TooFewOrdered {
+        /// Number of ordered points.
+        ordered: usize,
+        /// The ordering radius `h`.
+        h: Real,
+    },
+}
+
+impl NotCurveLike {
+    /// The command-line options (without `--`) that can turn this refusal into a curve, when
+    /// the cloud is one after all.
+    pub fn options(&self) -> &'static [&'static str] {
+        match self {
+            NotCurveLike::NotElongated { .. } => &["h-max", "rho0"],
+            NotCurveLike::FallsApart { .. } => &["component", "h"],
+            NotCurveLike::WalkIncomplete { .. } => &[],
+            NotCurveLike::TooFewOrdered { .. } => &["h"],
+        }
+    }
+}
+
+/// "812, 640, 12, …": the first five sizes.
+fn sizes_text(sizes: &[usize]) -> String {
+    let shown: Vec<String> = sizes.iter().take(5).map(|s| s.to_string()).collect();
+    format!(
+        "{}{}",
+        shown.join(", "),
+        if sizes.len() > 5 { ", …" } else { "" }
+    )
+}
+
+/// Why a least-squares B-spline fit ([`crate::bspline::fit`]) failed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum FitError {
+    /// The points spread too far to measure (their extent overflows).
+    #[error("the points spread too far to measure (radius {radius})")]
+    Overflow {
+        /// The measured radius (infinite or NaN).
+        radius: Real,
+    },
+    /// The normal equations are numerically singular.
+    #[error(
+        "singular {}normal equations for {control_points} control points of degree {degree} \
+         and {points} points",
+        if *.periodic { "periodic " } else { "" }
+    )]
+    Singular {
+        /// Whether the periodic (closed) system failed.
+        periodic: bool,
+        /// Control points asked for.
+        control_points: usize,
+        /// Degree.
+        degree: usize,
+        /// Fit points.
+        points: usize,
+    },
+    /// An automatic control-point count had no count to try.
+    #[error("no control point count tried")]
+    NoCountTried,
+}
+
 /// The message of [`Error::NotAPipe`]: `criterion = value < threshold: reason`, or
 /// `criterion: reason` for a criterion without a number (such as `spine`).
 fn not_a_pipe(
     criterion: &str,
     value: Real,
-    comparison: &str,
+    bound: Option<Bound>,
     threshold: Real,
     reason: &str,
 ) -> String {
-    if value.is_nan() {
-        format!("{criterion}: {reason}")
-    } else {
-        format!("{criterion} = {value:.4} {comparison} {threshold}: {reason}")
+    match bound {
+        Some(b) if !value.is_nan() => format!(
+            "{criterion} = {value:.4} {} {threshold}: {reason}",
+            b.failing_sign()
+        ),
+        _ => format!("{criterion}: {reason}"),
     }
 }
 
@@ -114,7 +262,7 @@ mod tests {
         let e = Error::NotAPipe {
             criterion: "spine",
             value: Real::NAN,
-            comparison: "",
+            bound: None,
             threshold: Real::NAN,
             reason: "the translated points are not curve-like: too few".into(),
         };
@@ -125,13 +273,57 @@ mod tests {
         let e = Error::NotAPipe {
             criterion: "surface_rms",
             value: 0.25941,
-            comparison: ">",
+            bound: Some(Bound::Max),
             threshold: 0.25,
             reason: "far".into(),
         };
         assert_eq!(
             e.to_string(),
             "not a pipe surface: surface_rms = 0.2594 > 0.25: far"
+        );
+    }
+
+    #[test]
+    fn refusal_messages_keep_their_wording() {
+        let e = Error::from(NotCurveLike::FallsApart {
+            sizes: vec![812, 640, 12, 9, 5, 3],
+            link: 0.25,
+        });
+        assert_eq!(
+            e.to_string(),
+            "the cloud is not curve-like: the cloud falls apart into 6 separate parts (sizes 812, \
+             640, 12, 9, 5, …) with gaps wider than 2h = 0.2500; reconstruct one part with \
+             --component K (0 = the largest, 1 = the next, …), or raise --h to bridge the gaps"
+        );
+        let e = NotCurveLike::WalkIncomplete {
+            reached: 0.674,
+            h: 0.5,
+        };
+        assert!(
+            e.to_string()
+                .starts_with("the ordering walk reached only 67% "),
+            "{e}"
+        );
+        let e = NotCurveLike::NotElongated {
+            share: 0.91,
+            rho0: 0.7,
+            h_max: 2.0,
+        };
+        assert!(
+            e.to_string()
+                .starts_with("91% of the points found no elongated"),
+            "{e}"
+        );
+        assert_eq!(e.options(), &["h-max", "rho0"]);
+        let e = FitError::Singular {
+            periodic: true,
+            control_points: 5,
+            degree: 2,
+            points: 9,
+        };
+        assert_eq!(
+            e.to_string(),
+            "singular periodic normal equations for 5 control points of degree 2 and 9 points"
         );
     }
 }

@@ -2,17 +2,22 @@
 
 use crate::bspline::{fit, BSpline, Fit, FitParams, ToleranceCriterion};
 pub use crate::emst::components;
-use crate::error::{Error, Result};
+use crate::error::{Error, NotCurveLike, Result};
 use crate::mls::{thin_with, ThinParams, Thinning};
 use crate::ordering::{order, OrderParams, Ordering};
 use crate::outliers::{reject_outliers, OutlierParams, OutlierRejection};
 use crate::point::{add, dot, sub, validate_finite, Aabb, Point, Real};
+use crate::subset::Subset;
 use serde::Serialize;
 use std::time::Instant;
 
 /// Parameters of [`reconstruct`]; every `None` is chosen from the cloud (DESIGN §2) and the
-/// chosen value is reported in [`Reconstruction::params`].
+/// chosen value is reported in [`CloudResult::params`] and [`CurveResult::params`].
+///
+/// Build it from [`ReconstructParams::default`] with the `with_*` setters (or by assigning
+/// fields): the struct is `#[non_exhaustive]`, so new parameters can be added.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct ReconstructParams {
     /// Thinning parameters (§2–§4).
     pub thin: ThinParams,
@@ -56,9 +61,63 @@ impl Default for ReconstructParams {
     }
 }
 
-/// Every value the pipeline used, automatic ones included.
-#[derive(Debug, Clone, Serialize)]
-pub struct ResolvedParams {
+impl ReconstructParams {
+    /// Sets [`ReconstructParams::thin`].
+    pub fn with_thin(mut self, thin: ThinParams) -> Self {
+        self.thin = thin;
+        self
+    }
+    /// Sets [`ReconstructParams::order_h`].
+    pub fn with_order_h(mut self, h: Option<Real>) -> Self {
+        self.order_h = h;
+        self
+    }
+    /// Sets [`ReconstructParams::seed`].
+    pub fn with_seed(mut self, seed: u64) -> Self {
+        self.seed = seed;
+        self
+    }
+    /// Sets [`ReconstructParams::degree`].
+    pub fn with_degree(mut self, degree: usize) -> Self {
+        self.degree = degree;
+        self
+    }
+    /// Sets [`ReconstructParams::control_points`].
+    pub fn with_control_points(mut self, control_points: Option<usize>) -> Self {
+        self.control_points = control_points;
+        self
+    }
+    /// Sets [`ReconstructParams::fit_tolerance`].
+    pub fn with_fit_tolerance(mut self, tolerance: Option<Real>) -> Self {
+        self.fit_tolerance = tolerance;
+        self
+    }
+    /// Sets [`ReconstructParams::closed`].
+    pub fn with_closed(mut self, closed: Option<bool>) -> Self {
+        self.closed = closed;
+        self
+    }
+    /// Sets [`ReconstructParams::samples`].
+    pub fn with_samples(mut self, samples: usize) -> Self {
+        self.samples = samples;
+        self
+    }
+    /// Sets [`ReconstructParams::component`].
+    pub fn with_component(mut self, component: Option<usize>) -> Self {
+        self.component = component;
+        self
+    }
+    /// Sets [`ReconstructParams::outliers`].
+    pub fn with_outliers(mut self, outliers: OutlierParams) -> Self {
+        self.outliers = outliers;
+        self
+    }
+}
+
+/// The values the cloud-wide stages used (outlier step, thinning, ordering radius), automatic
+/// ones included.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct CloudParams {
     /// Thinning parameters.
     #[serde(flatten)]
     pub thin: crate::mls::thinning::ResolvedThinParams,
@@ -66,19 +125,6 @@ pub struct ResolvedParams {
     pub h: Real,
     /// Seed.
     pub seed: u64,
-    /// Degree of the fitted curve: the one asked for, lowered when the ordering left too few
-    /// fit points for it (two fit points give a straight segment of degree 1).
-    pub degree: usize,
-    /// Number of control points (as fitted, before any wrapping of a closed curve).
-    pub control_points: usize,
-    /// Whether the number of control points was chosen automatically.
-    pub control_points_automatic: bool,
-    /// Fit tolerance.
-    pub fit_tolerance: Real,
-    /// Open/closed as requested (`null` = detected).
-    pub closed_requested: Option<bool>,
-    /// Number of samples.
-    pub samples: usize,
     /// The piece reconstructed (`null` = the whole cloud).
     pub component: Option<usize>,
     /// Whether scattered outliers were looked for.
@@ -91,10 +137,28 @@ pub struct ResolvedParams {
     pub outlier_local_factor: Real,
 }
 
+/// The values one curve's fit used, automatic ones included.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct CurveParams {
+    /// Degree of the fitted curve: the one asked for, lowered when the ordering left too few
+    /// fit points for it (two fit points give a straight segment of degree 1).
+    pub degree: usize,
+    /// Number of control points (as fitted, before any wrapping of a closed curve).
+    pub control_points: usize,
+    /// Whether the number of control points was chosen automatically.
+    pub control_points_automatic: bool,
+    /// Fit tolerance (on the RMS distance of the fit points).
+    pub fit_tolerance: Real,
+    /// Open/closed as requested (`null` = detected).
+    pub closed_requested: Option<bool>,
+    /// Number of samples.
+    pub samples: usize,
+}
+
 /// Wall time of each stage, in milliseconds.
 #[derive(Debug, Clone, Copy, Default, Serialize)]
 pub struct Timings {
-    /// Thinning (all passes, EMST included).
+    /// Thinning (all passes, EMST included; the outlier step too).
     pub thinning: f64,
     /// Ordering.
     pub ordering: f64,
@@ -104,33 +168,76 @@ pub struct Timings {
     pub diagnostics: f64,
 }
 
-/// What the pipeline produced, and how.
+/// What belongs to the cloud as a whole: the outlier step, the thin cloud and the ordering
+/// radius. A result with several curves shares one of these.
+///
+/// # Index spaces
+/// [`CloudResult::kept`] is the subset of the input that was thinned; thin point `i`
+/// ([`Thinning::points`], [`Thinning::tangents`], [`Thinning::radii`]) is input point
+/// `kept.parent(i)`. [`Thinning::work`] is a subset of the thin points.
 #[derive(Debug, Clone)]
-pub struct Reconstruction<const D: usize> {
+pub struct CloudResult<const D: usize> {
     /// Number of input points.
     pub input_points: usize,
     /// The outlier test: which input points were set aside before thinning.
     pub outliers: OutlierRejection,
-    /// The thinning stage (thin cloud, per-pass reports).
+    /// The input points that were thinned (every input point but the rejected ones).
+    pub kept: Subset,
+    /// The thinning stage (thin cloud, per-pass reports), one thin point per kept point.
     pub thinning: Thinning<D>,
+    /// Parameters used.
+    pub params: CloudParams,
+}
+
+impl<const D: usize> CloudResult<D> {
+    /// Input index of every thin point, in thin-cloud order.
+    pub fn thin_indices(&self) -> Vec<u32> {
+        self.kept.to_vec()
+    }
+}
+
+/// What belongs to one curve of the cloud: its ordering, fit and samples.
+///
+/// # Index spaces
+/// [`Ordering::indices`] and [`Ordering::start`] name input points (the reconstruction maps
+/// them back from the thin cloud and any subsample). Fit points and samples are new points,
+/// not input points.
+#[derive(Debug, Clone)]
+pub struct CurveResult<const D: usize> {
     /// The ordering stage.
     pub ordering: Ordering<D>,
-    /// The fitted curve and its errors on the ordered points.
+    /// The fitted curve and its errors on the fit points.
     pub fit: Fit<D>,
     /// The curve sampled evenly in parameter.
     pub samples: Vec<Point<D>>,
     /// Whether the curve is closed.
     pub closed: bool,
     /// Parameters used.
-    pub params: ResolvedParams,
+    pub params: CurveParams,
+}
+
+impl<const D: usize> CurveResult<D> {
+    /// The fitted B-spline.
+    pub fn bspline(&self) -> &BSpline<D> {
+        &self.fit.curve
+    }
+}
+
+/// What the pipeline produced, and how: the cloud-wide part and the one curve.
+#[derive(Debug, Clone)]
+pub struct Reconstruction<const D: usize> {
+    /// Outlier step, thin cloud, ordering radius.
+    pub cloud: CloudResult<D>,
+    /// Ordering, fit and samples of the curve.
+    pub curve: CurveResult<D>,
     /// Stage timings.
     pub timings: Timings,
 }
 
 impl<const D: usize> Reconstruction<D> {
     /// The fitted B-spline.
-    pub fn curve(&self) -> &BSpline<D> {
-        &self.fit.curve
+    pub fn bspline(&self) -> &BSpline<D> {
+        &self.curve.fit.curve
     }
 }
 
@@ -245,54 +352,42 @@ fn check_elongated<const D: usize>(thinning: &Thinning<D>, n: usize) -> Result<(
     };
     let share = first.capped as Real / n as Real;
     if thinning.params.adaptive && share > MAX_CAPPED_SHARE {
-        return Err(Error::NotCurveLike {
-            reason: format!(
-                "{:.0}% of the points found no elongated neighbourhood (correlation ρ ≥ ρ₀ = {}) \
-                 up to H = {:.4} (h-max), so the cloud looks like noise or a filled region rather \
-                 than a thick curve; if it is a curve thicker than a fifth of its extent, raise \
-                 --h-max or lower --rho0",
-                100.0 * share,
-                thinning.params.rho0,
-                thinning.params.h_max
-            ),
-        });
+        return Err(NotCurveLike::NotElongated {
+            share,
+            rho0: thinning.params.rho0,
+            h_max: thinning.params.h_max,
+        }
+        .into());
     }
     Ok(())
 }
 
 /// Refuses a thin cloud that the ordering walk covered only in part: it falls apart into
 /// separate pieces (or branches), and one curve through one of them would silently drop the
-/// rest. The message names the pieces, found by cutting the thin cloud's EMST at gaps wider
+/// rest. The refusal names the pieces, found by cutting the thin cloud's EMST at gaps wider
 /// than the walk can bridge (`2h`).
 fn check_single_component<const D: usize>(
-    thin_points: &[Point<D>],
+    walk_points: &[Point<D>],
     ordering: &Ordering<D>,
     h: Real,
 ) -> Result<()> {
-    let n = thin_points.len();
+    let n = walk_points.len();
     if (ordering.unvisited as Real) <= MAX_UNVISITED_SHARE * n as Real {
         return Ok(());
     }
-    let parts = components(thin_points, 2.0 * h);
-    let sizes: Vec<usize> = parts.iter().map(Vec::len).collect();
-    let reason = if sizes.len() > 1 {
-        format!(
-            "the cloud falls apart into {} separate parts (sizes {}) with gaps wider than 2h = {:.4}; \
-             reconstruct one part with --component K (0 = the largest, 1 = the next, …), \
-             or raise --h to bridge the gaps",
-            sizes.len(),
-            sizes_text(&parts),
-            2.0 * h
-        )
+    let parts = components(walk_points, 2.0 * h);
+    Err(if parts.len() > 1 {
+        NotCurveLike::FallsApart {
+            sizes: parts.iter().map(Vec::len).collect(),
+            link: 2.0 * h,
+        }
     } else {
-        format!(
-            "the ordering walk reached only {:.0}% of the thin cloud (h = {:.4}): the cloud \
-             branches or crosses itself, which a single simple curve cannot follow",
-            100.0 * (n - ordering.unvisited) as Real / n as Real,
-            h
-        )
-    };
-    Err(Error::NotCurveLike { reason })
+        NotCurveLike::WalkIncomplete {
+            reached: (n - ordering.unvisited) as Real / n as Real,
+            h,
+        }
+    }
+    .into())
 }
 
 /// "812, 640, 12, …": the sizes of the first five pieces.
@@ -336,7 +431,9 @@ fn translate<const D: usize>(points: &mut [Point<D>], by: &Point<D>) {
 ///
 /// # Errors
 /// [`Error::NonFinite`], [`Error::TooFewPoints`], [`Error::Degenerate`] for bad input;
-/// [`Error::InvalidParameter`] for bad parameters; [`Error::Fit`] when no curve can be fitted.
+/// [`Error::InvalidParameter`] for bad parameters; [`Error::NotCurveLike`] (with the
+/// [`NotCurveLike`] test that failed) for a cloud that is not one curve; [`Error::Fit`] when
+/// no curve can be fitted.
 pub fn reconstruct<const D: usize>(
     points: &[Point<D>],
     params: &ReconstructParams,
@@ -348,7 +445,10 @@ pub fn reconstruct<const D: usize>(
 ///
 /// # Algorithm
 /// As [`reconstruct`] (paper §2–§5, with the outlier step and the departures documented
-/// there); `progress` only observes, it never changes the result.
+/// there), in named stages: [`validate`] the input, move it into a local frame, reject
+/// outliers and thin ([`thin_cloud`]), choose the points to walk ([`walk_subset`]), order
+/// them ([`order_curve`]), fit ([`fit_curve`]) and move everything back. `progress` only
+/// observes, it never changes the result.
 ///
 /// # Errors
 /// As [`reconstruct`].
@@ -357,8 +457,53 @@ pub fn reconstruct_with<const D: usize>(
     params: &ReconstructParams,
     progress: &dyn crate::progress::Progress,
 ) -> Result<Reconstruction<D>> {
+    validate(points, params)?;
+    let (centre, local) = local_frame(points)?;
+
+    let t = Instant::now();
+    let mut cloud = thin_cloud(&local, params, progress)?;
+    drop(local);
+    let t_thin = ms(t);
+
+    let t = Instant::now();
+    progress.start("ordering", 1);
+    let walk = walk_subset(&cloud, params)?;
+    let ordering = order_curve(&cloud, &walk, params)?;
+    progress.finish();
+    let t_order = ms(t);
+
+    let t = Instant::now();
+    progress.start("B-spline fit", 1);
+    let mut curve = fit_curve(&cloud, ordering, params)?;
+    progress.finish();
+    let t_fit = ms(t);
+
+    let t = Instant::now();
+    translate(&mut cloud.thinning.points, &centre);
+    curve.move_by(&centre)?;
+    let t_diag = ms(t);
+    Ok(Reconstruction {
+        cloud,
+        curve,
+        timings: Timings {
+            thinning: t_thin,
+            ordering: t_order,
+            fit: t_fit,
+            diagnostics: t_diag,
+        },
+    })
+}
+
+/// Stage 0: refuses bad parameters and input that no stage can work on (non-finite values,
+/// fewer than 3 points, coincident points).
+///
+/// # Errors
+/// [`Error::NonFinite`], [`Error::InvalidParameter`], [`Error::TooFewPoints`],
+/// [`Error::Degenerate`].
+pub fn validate<const D: usize>(points: &[Point<D>], params: &ReconstructParams) -> Result<()> {
     validate_finite(points)?;
     params.thin.validate()?;
+    params.outliers.validate()?;
     if let Some(h) = params.order_h {
         if !(h > 0.0 && h.is_finite()) {
             return Err(Error::InvalidParameter {
@@ -382,7 +527,16 @@ pub fn reconstruct_with<const D: usize>(
             got: points.len(),
         });
     }
-    let bbox = Aabb::of(points).expect("non-empty");
+    Ok(())
+}
+
+/// The cloud translated to its bounding-box centre, and that centre (added back at the end).
+fn local_frame<const D: usize>(points: &[Point<D>]) -> Result<(Point<D>, Vec<Point<D>>)> {
+    let bbox = Aabb::of(points).ok_or(Error::TooFewPoints {
+        stage: "reconstruction",
+        needed: 3,
+        got: 0,
+    })?;
     if bbox.diagonal() == 0.0 {
         return Err(Error::Degenerate {
             points: points.len(),
@@ -392,111 +546,147 @@ pub fn reconstruct_with<const D: usize>(
     let neg: Point<D> = std::array::from_fn(|k| -centre[k]);
     let mut local = points.to_vec();
     translate(&mut local, &neg);
+    Ok((centre, local))
+}
 
-    let t = Instant::now();
-    let outliers = reject_outliers(&local, &params.outliers, params.thin.work_points)?;
-    if !outliers.rejected.is_empty() {
-        local = outliers.kept(&local);
-    }
-    if local.len() < 3 {
+/// Stages 1–2, the cloud-wide part: the outlier step ([`reject_outliers`]), the MLS thinning
+/// of the kept points ([`thin_with`]), the refusal of a cloud with no elongated neighbourhoods,
+/// and the ordering radius ([`resolve_order_radius`]). `points` are the input points (in
+/// whatever frame the caller works in); the result is in that frame.
+///
+/// # Errors
+/// [`Error::TooFewPoints`] when fewer than 3 points are kept, [`NotCurveLike::NotElongated`],
+/// and the errors of the two stages.
+pub fn thin_cloud<const D: usize>(
+    points: &[Point<D>],
+    params: &ReconstructParams,
+    progress: &dyn crate::progress::Progress,
+) -> Result<CloudResult<D>> {
+    let outliers = reject_outliers(points, &params.outliers, params.thin.work_points)?;
+    let kept = outliers.kept_subset(points.len());
+    if kept.len() < 3 {
         return Err(Error::TooFewPoints {
             stage: "reconstruction after outlier rejection",
             needed: 3,
-            got: local.len(),
+            got: kept.len(),
         });
     }
-    let mut thinning = thin_with(&local, &params.thin, progress)?;
-    check_elongated(&thinning, local.len())?;
-    let t_thin = ms(t);
-
-    let t = Instant::now();
-    progress.start("ordering", 1);
+    let thinning = if kept.is_all() {
+        thin_with(points, &params.thin, progress)?
+    } else {
+        thin_with(&kept.gather(points), &params.thin, progress)?
+    };
+    check_elongated(&thinning, kept.len())?;
     let h = params.order_h.unwrap_or_else(|| {
         let last_radius = thinning.passes.last().map_or(0.0, |p| p.median_radius);
         resolve_order_radius(last_radius, thinning.spacing, thinning.params.h0)
     });
-    // A very large thin cloud is ordered through an order-independent subsample of about
-    // ORDER_POINTS of its points: the walk and the fit points need the thin curve's shape, and
-    // at that density its centroids are already far below the cloud's residual.
-    let mut order_subset: Vec<u32> = if thinning.points.len() > ORDER_POINTS {
-        crate::subset::working_subset(&thinning.points, ORDER_POINTS).to_vec()
+    Ok(CloudResult {
+        input_points: points.len(),
+        params: CloudParams {
+            thin: thinning.params,
+            h,
+            seed: params.seed,
+            component: params.component,
+            reject_outliers: params.outliers.enabled,
+            outlier_k: params.outliers.k,
+            outlier_factor: params.outliers.factor,
+            outlier_local_factor: params.outliers.local_factor,
+        },
+        outliers,
+        kept,
+        thinning,
+    })
+}
+
+/// Stage 3: the thin points the ordering walks, as a subset of the thin cloud. A very large
+/// thin cloud is walked through an order-independent subsample of about [`ORDER_POINTS`]
+/// points (the walk and the fit points need the thin curve's shape, and at that density its
+/// centroids are already far below the cloud's residual); with
+/// [`ReconstructParams::component`] only the `k`-th largest part of it, cut at gaps wider
+/// than the walk bridges (`2h`).
+///
+/// # Errors
+/// [`Error::InvalidParameter`] (`component`) when the cloud has fewer parts.
+pub fn walk_subset<const D: usize>(
+    cloud: &CloudResult<D>,
+    params: &ReconstructParams,
+) -> Result<Subset> {
+    let thin = &cloud.thinning.points;
+    let h = cloud.params.h;
+    let sample = if thin.len() > ORDER_POINTS {
+        crate::subset::working_subset(thin, ORDER_POINTS)
     } else {
-        Vec::new()
+        Subset::all(thin.len())
     };
-    if let Some(k) = params.component {
-        // One part of a cloud that falls apart: the k-th largest piece of the thin cloud (or
-        // of its ordering subsample) cut at gaps wider than the walk bridges.
-        let base: Vec<Point<D>> = if order_subset.is_empty() {
-            thinning.points.clone()
-        } else {
-            order_subset
-                .iter()
-                .map(|&i| thinning.points[i as usize])
-                .collect()
-        };
-        let parts = components(&base, 2.0 * h);
-        let Some(part) = parts.get(k) else {
-            return Err(Error::InvalidParameter {
-                name: "component",
-                value: k.to_string(),
-                reason: format!(
-                    "the cloud has {} part(s) at gaps wider than 2h = {:.4} (sizes {}); \
-                     0 is the largest",
-                    parts.len(),
-                    2.0 * h,
-                    sizes_text(&parts)
-                ),
-            });
-        };
-        order_subset = part
-            .iter()
-            .map(|&i| {
-                if order_subset.is_empty() {
-                    i
-                } else {
-                    order_subset[i as usize]
-                }
-            })
-            .collect();
-    }
-    let subset: Vec<Point<D>>;
-    let walk_points = if order_subset.is_empty() {
-        &thinning.points
-    } else {
-        subset = order_subset
-            .iter()
-            .map(|&i| thinning.points[i as usize])
-            .collect();
-        &subset
+    let Some(k) = params.component else {
+        return Ok(sample);
     };
+    let parts = components(&sample.gather(thin), 2.0 * h);
+    let Some(part) = parts.get(k) else {
+        return Err(Error::InvalidParameter {
+            name: "component",
+            value: k.to_string(),
+            reason: format!(
+                "the cloud has {} part(s) at gaps wider than 2h = {:.4} (sizes {}); \
+                 0 is the largest",
+                parts.len(),
+                2.0 * h,
+                sizes_text(&parts)
+            ),
+        });
+    };
+    Ok(sample.compose(&Subset::from_sorted(part.clone(), sample.len())))
+}
+
+/// Stage 4: orders the thin points of `walk` (a subset of the thin cloud, see
+/// [`walk_subset`]) by the walk of §5, refuses a walk that left part of them unvisited, and
+/// maps the ordering's indices back to input points.
+///
+/// # Errors
+/// [`NotCurveLike::FallsApart`], [`NotCurveLike::WalkIncomplete`],
+/// [`NotCurveLike::TooFewOrdered`], and the ordering's own errors.
+pub fn order_curve<const D: usize>(
+    cloud: &CloudResult<D>,
+    walk: &Subset,
+    params: &ReconstructParams,
+) -> Result<Ordering<D>> {
+    let h = cloud.params.h;
+    let walk_points = walk.gather(&cloud.thinning.points);
     let mut ordering = order(
-        walk_points,
+        &walk_points,
         &OrderParams {
             seed: params.seed,
             ..OrderParams::new(h)
         },
     )?;
-    progress.finish();
-    let t_order = ms(t);
-    check_single_component(walk_points, &ordering, h)?;
-    if !order_subset.is_empty() {
-        for i in ordering.indices.iter_mut() {
-            *i = order_subset[*i as usize];
-        }
-        ordering.start = order_subset[ordering.start] as usize;
-    }
-    let closed = params.closed.unwrap_or(ordering.closed);
+    check_single_component(&walk_points, &ordering, h)?;
     if ordering.fit_points.len() < 2 {
-        return Err(Error::NotCurveLike {
-            reason: format!(
-                "the thin cloud reduced to {} ordered point(s) with h = {h}; the cloud may be too small or h too large",
-                ordering.points.len()
-            ),
-        });
+        return Err(NotCurveLike::TooFewOrdered {
+            ordered: ordering.points.len(),
+            h,
+        }
+        .into());
     }
+    // Walk point → thin point → input point.
+    let to_input = cloud.kept.compose(walk);
+    to_input.map_to_parent(&mut ordering.indices);
+    ordering.start = to_input.parent(ordering.start);
+    Ok(ordering)
+}
 
-    let t = Instant::now();
-    progress.start("B-spline fit", 1);
+/// Stage 5: the least-squares B-spline through the ordering's fit points, with the automatic
+/// fit tolerance ([`resolve_fit_tolerance`]) and control-point count, and its samples.
+///
+/// # Errors
+/// The fit's errors ([`Error::Fit`], [`Error::InvalidParameter`] for a bad degree or count).
+pub fn fit_curve<const D: usize>(
+    cloud: &CloudResult<D>,
+    ordering: Ordering<D>,
+    params: &ReconstructParams,
+) -> Result<CurveResult<D>> {
+    let thinning = &cloud.thinning;
+    let closed = params.closed.unwrap_or(ordering.closed);
     // The thin cloud's residual, discounted for the averaging behind each fit point: about
     // the first ten thin points of a fit point share their waviness, the rest average it out.
     let per_fit_point = thinning.points.len() as Real / ordering.fit_points.len().max(1) as Real;
@@ -509,60 +699,41 @@ pub fn reconstruct_with<const D: usize>(
     // An automatic count stops at half the fit points: beyond that a least-squares spline
     // follows the noise of individual points and its normal equations degrade.
     let m = ordering.fit_points.len();
-    let fit_params = FitParams {
-        degree: params.degree,
-        control_points: params.control_points,
-        tolerance: fit_tolerance,
-        closed,
-        max_control_points: Some((m / 2).max(params.degree + 1)),
-        criterion: ToleranceCriterion::Rms,
-        ..FitParams::default()
-    };
-    let mut fitted = fit(&ordering.fit_points, &fit_params)?;
-    progress.finish();
-    let t_fit = ms(t);
-
-    let t = Instant::now();
-    let mut samples = fitted.curve.sample(params.samples);
-    translate(&mut samples, &centre);
-    translate(&mut thinning.points, &centre);
-    translate(&mut ordering.points, &centre);
-    translate(&mut ordering.fit_points, &centre);
-    fitted.curve = translate_curve(&fitted.curve, &centre)?;
-    let t_diag = ms(t);
-    let control_points = fitted.control_points;
-    let degree = fitted.curve.degree();
-    Ok(Reconstruction {
-        input_points: points.len(),
-        params: ResolvedParams {
-            component: params.component,
-            reject_outliers: params.outliers.enabled,
-            outlier_k: params.outliers.k,
-            outlier_factor: params.outliers.factor,
-            outlier_local_factor: params.outliers.local_factor,
-            thin: thinning.params,
-            h,
-            seed: params.seed,
-            degree,
-            control_points,
+    let fit_params = FitParams::default()
+        .with_degree(params.degree)
+        .with_control_points(params.control_points)
+        .with_tolerance(fit_tolerance)
+        .with_closed(closed)
+        .with_max_control_points(Some((m / 2).max(params.degree + 1)))
+        .with_criterion(ToleranceCriterion::Rms);
+    let fitted = fit(&ordering.fit_points, &fit_params)?;
+    let samples = fitted.curve.sample(params.samples);
+    Ok(CurveResult {
+        params: CurveParams {
+            degree: fitted.curve.degree(),
+            control_points: fitted.control_points,
             control_points_automatic: params.control_points.is_none(),
             fit_tolerance,
             closed_requested: params.closed,
             samples: params.samples,
         },
-        outliers,
-        thinning,
         ordering,
         fit: fitted,
         samples,
         closed,
-        timings: Timings {
-            thinning: t_thin,
-            ordering: t_order,
-            fit: t_fit,
-            diagnostics: t_diag,
-        },
     })
+}
+
+impl<const D: usize> CurveResult<D> {
+    /// Translates every point of the curve result (ordered and fit points, samples, control
+    /// points) by `by`.
+    fn move_by(&mut self, by: &Point<D>) -> Result<()> {
+        translate(&mut self.samples, by);
+        translate(&mut self.ordering.points, by);
+        translate(&mut self.ordering.fit_points, by);
+        self.fit.curve = translate_curve(&self.fit.curve, by)?;
+        Ok(())
+    }
 }
 
 #[cfg(feature = "plot")]
@@ -572,22 +743,22 @@ impl<const D: usize> Reconstruction<D> {
     pub fn figure_svg(&self, input: &[Point<D>], title: &str) -> String {
         let subtitle = format!(
             "{} points · H₀={:.4} · {} passes · h={:.4} · {} ordered · {} control points · {}",
-            self.input_points,
-            self.params.thin.h0,
-            self.thinning.passes.len(),
-            self.params.h,
-            self.ordering.points.len(),
-            self.params.control_points,
-            if self.closed { "closed" } else { "open" }
+            self.cloud.input_points,
+            self.cloud.params.thin.h0,
+            self.cloud.thinning.passes.len(),
+            self.cloud.params.h,
+            self.curve.ordering.points.len(),
+            self.curve.params.control_points,
+            if self.curve.closed { "closed" } else { "open" }
         );
         let fig = crate::plot::Figure::new(title)
             .with_subtitle(subtitle)
             .with_input(input)
-            .with_thin(&self.thinning.points)
-            .with_ordered(&self.ordering.points)
-            .with_curve(&self.samples)
-            .with_control_polygon(self.curve().control_points())
-            .with_closed(self.closed);
+            .with_thin(&self.cloud.thinning.points)
+            .with_ordered(&self.curve.ordering.points)
+            .with_curve(&self.curve.samples)
+            .with_control_polygon(self.bspline().control_points())
+            .with_closed(self.curve.closed);
         crate::plot::render_svg(&fig)
     }
 }

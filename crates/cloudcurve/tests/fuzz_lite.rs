@@ -512,11 +512,11 @@ fn check_reconstruction<const D: usize>(
     rec: &Reconstruction<D>,
 ) {
     let b = generous_box(pts).unwrap();
-    assert_eq!(rec.samples.len(), params.samples);
-    for s in &rec.samples {
+    assert_eq!(rec.curve.samples.len(), params.samples);
+    for s in &rec.curve.samples {
         assert_inside(&b, s, "sample");
     }
-    let curve = rec.curve();
+    let curve = rec.bspline();
     assert!(curve
         .control_points()
         .iter()
@@ -528,10 +528,10 @@ fn check_reconstruction<const D: usize>(
         let u = u0 + (u1 - u0) * i as f64 / 8.0;
         assert_inside(&b, &curve.evaluate(u), "curve point");
     }
-    assert!(rec.fit.max_error.is_finite() && rec.fit.rms_error.is_finite());
-    assert!(rec.params.h.is_finite() && rec.params.h > 0.0);
-    assert_eq!(rec.params.degree, curve.degree());
-    assert!(rec.params.control_points > rec.params.degree);
+    assert!(rec.curve.fit.max_error.is_finite() && rec.curve.fit.rms_error.is_finite());
+    assert!(rec.cloud.params.h.is_finite() && rec.cloud.params.h > 0.0);
+    assert_eq!(rec.curve.params.degree, curve.degree());
+    assert!(rec.curve.params.control_points > rec.curve.params.degree);
 }
 
 /// A length parameter: automatic, a share of the extent `d` (0 included), or a bad value.
@@ -546,11 +546,9 @@ fn random_length(rng: &mut Rng, d: f64) -> Option<f64> {
 
 /// Random values for every parameter, mostly defaults (as the fuzz targets' `Params`).
 fn random_params(rng: &mut Rng, seed: u64, d: f64) -> ReconstructParams {
-    let mut params = ReconstructParams {
-        seed,
-        samples: 50,
-        ..ReconstructParams::default()
-    };
+    let mut params = ReconstructParams::default()
+        .with_seed(seed)
+        .with_samples(50);
     if rng.below(4) == 0 {
         params.control_points = Some(rng.below(12));
     }
@@ -688,7 +686,7 @@ fn pipe_is_total(seed: u64) -> bool {
         Ok(pipe) => {
             let b = generous_box(&points).unwrap();
             assert!(pipe.radius.value.is_finite() && pipe.radius.value > 0.0);
-            for s in &pipe.spine.samples {
+            for s in &pipe.spine.curve.samples {
                 assert_inside(&b, s, "spine sample");
             }
             assert_eq!(pipe.surface_distances.len(), points.len());

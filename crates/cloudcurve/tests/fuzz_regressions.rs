@@ -35,21 +35,19 @@ fn three_points_report_the_degree_of_the_fitted_segment() {
         [1.043488212405585e-9, 1.0217441062027924e-9],
         [1.0027466239414055e-9, 1.0012497979981846e-9],
     ];
-    let params = ReconstructParams {
-        thin: ThinParams {
+    let params = ReconstructParams::default()
+        .with_thin(ThinParams {
             adaptive: false,
             min_neighbours: 29,
             max_neighbours: 7453,
             work_points: 335,
             ..ThinParams::default()
-        },
-        samples: 50,
-        ..ReconstructParams::default()
-    };
+        })
+        .with_samples(50);
     let rec = within(60, move || reconstruct(&points, &params)).unwrap();
-    assert_eq!(rec.curve().degree(), 1);
-    assert_eq!(rec.params.degree, rec.curve().degree());
-    assert!(rec.params.control_points > rec.params.degree);
+    assert_eq!(rec.bspline().degree(), 1);
+    assert_eq!(rec.curve.params.degree, rec.bspline().degree());
+    assert!(rec.curve.params.control_points > rec.curve.params.degree);
 }
 
 /// `reconstruct_2d` timeout: a given `H₀` of 10⁻¹⁷⁸ with the automatic `ε_h = H₀/4` made
@@ -62,23 +60,21 @@ fn tiny_h0_with_automatic_eps_h_ends() {
         [8.614173228346457e-16, 2.0157480314960582e-16],
         [1.0440944881889765e-15, 9.448818897637307e-18],
     ];
-    let params = ReconstructParams {
-        thin: ThinParams {
+    let params = ReconstructParams::default()
+        .with_thin(ThinParams {
             h0: Some(2.0818824673712792e-178),
             weight: Weight::Gaussian,
             max_passes: 4,
             min_neighbours: 255,
             ..ThinParams::default()
-        },
-        samples: 50,
-        ..ReconstructParams::default()
-    };
+        })
+        .with_samples(50);
     let (r, params) = within(60, move || (reconstruct(&points, &params), params));
     match r {
         Ok(rec) => {
-            let t = rec.params.thin;
+            let t = rec.cloud.params.thin;
             assert!(t.eps_h >= (t.h_max - t.h0) / MAX_RADIUS_STEPS as f64);
-            assert!(rec.samples.iter().flatten().all(|c| c.is_finite()));
+            assert!(rec.curve.samples.iter().flatten().all(|c| c.is_finite()));
         }
         Err(e) => assert!(!e.to_string().is_empty(), "{params:?}"),
     }
@@ -94,17 +90,15 @@ fn eps_h_too_small_for_the_radius_range_is_refused() {
         [1.0000019203334878e-8, 9.999999987648602e-9],
         [1.0000400355138717e-8, 1.0000099987648603e-8],
     ];
-    let params = ReconstructParams {
-        thin: ThinParams {
+    let params = ReconstructParams::default()
+        .with_thin(ThinParams {
             h0: Some(1.432376959406487e-13),
             eps_h: Some(1.1739220246463235e-308),
             neighbourhood: Neighbourhood::Ball,
             max_passes: 4,
             ..ThinParams::default()
-        },
-        samples: 50,
-        ..ReconstructParams::default()
-    };
+        })
+        .with_samples(50);
     let e = within(60, move || reconstruct(&points, &params)).unwrap_err();
     let Error::InvalidParameter { name, .. } = &e else {
         panic!("{e:?}");
@@ -130,8 +124,8 @@ fn fit_points_stay_near_a_three_point_cloud() {
         [2.968701472015576e-16, 1.2537756499616347e-16],
         [-4.617501503178321e-16, 6.847260284615843e-17],
     ];
-    let params = ReconstructParams {
-        thin: ThinParams {
+    let params = ReconstructParams::default()
+        .with_thin(ThinParams {
             adaptive: false,
             neighbourhood: Neighbourhood::Ball,
             weight: Weight::Gaussian,
@@ -140,16 +134,20 @@ fn fit_points_stay_near_a_three_point_cloud() {
             max_neighbours: 65535,
             work_points: 335,
             ..ThinParams::default()
-        },
-        samples: 50,
-        ..ReconstructParams::default()
-    };
+        })
+        .with_samples(50);
     let rec = within(60, move || reconstruct(&points, &params)).unwrap();
     // The cloud's box, grown by its diagonal on every side (the fuzz targets' bound).
     let (x0, x1): (f64, f64) = (-4.617501503178321e-16, 2.968701472015576e-16);
     let (y0, y1) = (-9.135426192798966e-16, 1.2537756499616347e-16);
     let d = ((x1 - x0) * (x1 - x0) + (y1 - y0) * (y1 - y0)).sqrt();
-    for p in rec.ordering.fit_points.iter().chain(&rec.samples) {
+    for p in rec
+        .curve
+        .ordering
+        .fit_points
+        .iter()
+        .chain(&rec.curve.samples)
+    {
         assert!(p[0] >= x0 - d && p[0] <= x1 + d, "{p:?}");
         assert!(p[1] >= y0 - d && p[1] <= y1 + d, "{p:?}");
     }
@@ -199,7 +197,7 @@ fn sparse_pipes_keep_their_spine_near_the_surface() {
                 hi[k] = hi[k].max(p[k]);
             }
         }
-        for q in &pipe.spine.samples {
+        for q in &pipe.spine.curve.samples {
             assert!(
                 (0..3).all(|k| q[k] >= lo[k] - r && q[k] <= hi[k] + r),
                 "{shape:?} n={n} seed={seed}: spine sample {q:?} outside {lo:?} – {hi:?}"

@@ -32,9 +32,17 @@ fn deviation(
     let base = reconstruct(pts, &ReconstructParams::default()).unwrap();
     let moved: Vec<Point<2>> = pts.iter().map(&f).collect();
     let rec = reconstruct(&moved, &ReconstructParams::default()).unwrap();
-    assert_eq!(rec.closed, base.closed);
-    let samples: Vec<Point<2>> = rec.samples.iter().map(&back).collect();
-    compare_polylines(&samples, rec.closed, &base.samples, base.closed, r).hausdorff / r
+    assert_eq!(rec.curve.closed, base.curve.closed);
+    let samples: Vec<Point<2>> = rec.curve.samples.iter().map(&back).collect();
+    compare_polylines(
+        &samples,
+        rec.curve.closed,
+        &base.curve.samples,
+        base.curve.closed,
+        r,
+    )
+    .hausdorff
+        / r
 }
 
 /// Tolerance on the Hausdorff distance between transformed and untransformed curves, in
@@ -94,12 +102,19 @@ fn shuffling_the_points_gives_the_same_curve() {
     let rec = reconstruct(&shuffled, &ReconstructParams::default()).unwrap();
     // The thin cloud is order-independent exactly (Jacobi passes): compare point by point.
     for (k, &i) in order.iter().enumerate() {
-        let a = rec.thinning.points[k];
-        let b = base.thinning.points[i];
+        let a = rec.cloud.thinning.points[k];
+        let b = base.cloud.thinning.points[i];
         assert!((a[0] - b[0]).abs() < 1e-9 && (a[1] - b[1]).abs() < 1e-9);
     }
-    let d =
-        compare_polylines(&rec.samples, rec.closed, &base.samples, base.closed, r).hausdorff / r;
+    let d = compare_polylines(
+        &rec.curve.samples,
+        rec.curve.closed,
+        &base.curve.samples,
+        base.curve.closed,
+        r,
+    )
+    .hausdorff
+        / r;
     assert!(d < TOL, "{d}");
 }
 
@@ -165,9 +180,17 @@ mod three_d {
         let base = reconstruct(pts, &ReconstructParams::default()).unwrap();
         let moved: Vec<Point<3>> = pts.iter().map(&f).collect();
         let rec = reconstruct(&moved, &ReconstructParams::default()).unwrap();
-        assert_eq!(rec.closed, base.closed);
-        let samples: Vec<Point<3>> = rec.samples.iter().map(&back).collect();
-        compare_polylines(&samples, rec.closed, &base.samples, base.closed, r).hausdorff / r
+        assert_eq!(rec.curve.closed, base.curve.closed);
+        let samples: Vec<Point<3>> = rec.curve.samples.iter().map(&back).collect();
+        compare_polylines(
+            &samples,
+            rec.curve.closed,
+            &base.curve.samples,
+            base.curve.closed,
+            r,
+        )
+        .hausdorff
+            / r
     }
 
     #[test]
@@ -207,11 +230,17 @@ mod three_d {
         let shuffled: Vec<Point<3>> = order.iter().map(|&i| pts[i]).collect();
         let rec = reconstruct(&shuffled, &ReconstructParams::default()).unwrap();
         for (k, &i) in order.iter().enumerate() {
-            let (a, b) = (rec.thinning.points[k], base.thinning.points[i]);
+            let (a, b) = (rec.cloud.thinning.points[k], base.cloud.thinning.points[i]);
             assert!((0..3).all(|c| (a[c] - b[c]).abs() < 1e-9));
         }
-        let d =
-            compare_polylines(&rec.samples, rec.closed, &base.samples, base.closed, r).hausdorff;
+        let d = compare_polylines(
+            &rec.curve.samples,
+            rec.curve.closed,
+            &base.curve.samples,
+            base.curve.closed,
+            r,
+        )
+        .hausdorff;
         assert!(d / r < TOL_SHUFFLE, "{}", d / r);
     }
 }

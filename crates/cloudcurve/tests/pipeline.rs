@@ -2,6 +2,7 @@
 
 mod fuzz_lite;
 mod fuzz_regressions;
+mod indices;
 mod invariance;
 mod quality;
 mod refusals;

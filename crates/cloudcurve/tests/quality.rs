@@ -20,19 +20,19 @@ fn check<const D: usize>(
         .map_err(|e| format!("{}: {e}", syn.name))?;
     let r = syn.mean_half_thickness;
     let truth = supported_span(&syn.centre, syn.closed, &syn.points);
-    let cmp = compare_polylines(&rec.samples, rec.closed, truth, syn.closed, r);
-    let x = crossings(&rec.samples, rec.closed);
+    let cmp = compare_polylines(&rec.curve.samples, rec.curve.closed, truth, syn.closed, r);
+    let x = crossings(&rec.curve.samples, rec.curve.closed);
     let line = format!(
         "{:<8} n={:<6} closed={:<5} hausdorff/r={:.3} mean/r={:.3} coverage={:.4} crossings={x}",
         syn.name,
         syn.points.len(),
-        rec.closed,
+        rec.curve.closed,
         cmp.hausdorff / r,
         cmp.mean_distance / r,
         cmp.coverage,
     );
     println!("{line}");
-    let ok = rec.closed == syn.closed
+    let ok = rec.curve.closed == syn.closed
         && cmp.hausdorff <= 1.0 * r
         && cmp.mean_distance <= 0.3 * r
         && cmp.coverage >= 0.98
@@ -127,9 +127,18 @@ fn a_2d_cloud_embedded_in_a_plane_of_space_gives_the_2d_curve() {
         for (k, embed) in embeddings.iter().enumerate() {
             let pts: Vec<Point<3>> = syn.points.iter().map(embed).collect();
             let rec = reconstruct(&pts, &ReconstructParams::default()).unwrap();
-            assert_eq!(rec.closed, flat.closed, "{shape:?} embedding {k}");
-            let flat3: Vec<Point<3>> = flat.samples.iter().map(embed).collect();
-            let d = compare_polylines(&rec.samples, rec.closed, &flat3, flat.closed, r);
+            assert_eq!(
+                rec.curve.closed, flat.curve.closed,
+                "{shape:?} embedding {k}"
+            );
+            let flat3: Vec<Point<3>> = flat.curve.samples.iter().map(embed).collect();
+            let d = compare_polylines(
+                &rec.curve.samples,
+                rec.curve.closed,
+                &flat3,
+                flat.curve.closed,
+                r,
+            );
             assert!(
                 d.hausdorff < 0.25 * r,
                 "{shape:?} embedding {k}: {}",
@@ -152,18 +161,18 @@ fn run_with_outliers(n: usize, profiles: &[Thickness], min_rejected: f64) {
             Ok(rec) => rec,
             Err(e) => return failures.push(format!("{}: {e}", syn.name)),
         };
-        let cmp = compare_polylines(&rec.samples, rec.closed, &truth, syn.closed, r);
-        let rejected = rec.outliers.rejected.len();
+        let cmp = compare_polylines(&rec.curve.samples, rec.curve.closed, &truth, syn.closed, r);
+        let rejected = rec.cloud.outliers.rejected.len();
         let line = format!(
             "{:<8} n={:<6} +{added} outliers, {rejected} rejected: closed={} hausdorff/r={:.3} coverage={:.4}",
             syn.name,
             syn.points.len(),
-            rec.closed,
+            rec.curve.closed,
             cmp.hausdorff / r,
             cmp.coverage
         );
         println!("{line}");
-        if rec.closed != syn.closed
+        if rec.curve.closed != syn.closed
             || cmp.hausdorff > 1.5 * r
             || cmp.coverage < 0.98
             || (rejected as f64) < min_rejected * added as f64
@@ -216,9 +225,11 @@ fn without_the_outlier_step_2_percent_outliers_pull_the_curve_away() {
     let mut off = ReconstructParams::default();
     off.outliers.enabled = false;
     let rec = reconstruct(&syn.points, &off).unwrap();
-    let without = compare_polylines(&rec.samples, rec.closed, &truth, false, r).hausdorff / r;
+    let without =
+        compare_polylines(&rec.curve.samples, rec.curve.closed, &truth, false, r).hausdorff / r;
     let rec = reconstruct(&syn.points, &ReconstructParams::default()).unwrap();
-    let with = compare_polylines(&rec.samples, rec.closed, &truth, false, r).hausdorff / r;
+    let with =
+        compare_polylines(&rec.curve.samples, rec.curve.closed, &truth, false, r).hausdorff / r;
     println!("spiral n=10000 +2% outliers: hausdorff/r without {without:.3}, with {with:.3}");
     assert!(with <= 1.5, "{with}");
     assert!(without > 1.5, "{without}");

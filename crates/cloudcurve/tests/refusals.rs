@@ -1,5 +1,6 @@
 //! Degenerate and non-curve clouds: a clear answer, never a fabricated curve.
 
+use cloudcurve::error::NotCurveLike;
 use cloudcurve::reconstruct::{reconstruct, ReconstructParams};
 use cloudcurve::rng::Rng;
 use cloudcurve::{Error, Point};
@@ -44,12 +45,12 @@ fn collinear_points_give_a_straight_curve() {
         .map(|i| [i as f64 * 0.01, 2.0 * i as f64 * 0.01])
         .collect();
     let rec = run(&pts).unwrap();
-    assert!(!rec.closed);
-    for p in &rec.samples {
+    assert!(!rec.curve.closed);
+    for p in &rec.curve.samples {
         // distance from the line y = 2x
         assert!((p[1] - 2.0 * p[0]).abs() / 5f64.sqrt() < 1e-9, "{p:?}");
     }
-    let (a, b) = (rec.samples[0], *rec.samples.last().unwrap());
+    let (a, b) = (rec.curve.samples[0], *rec.curve.samples.last().unwrap());
     let span = ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt();
     assert!((span - 4.99 * 5f64.sqrt()).abs() < 0.05, "{span}");
 }
@@ -61,10 +62,13 @@ fn uniform_noise_is_not_curve_like() {
         .map(|_| [rng.range(0.0, 10.0), rng.range(0.0, 10.0)])
         .collect();
     match run(&pts) {
-        Err(Error::NotCurveLike { reason }) => assert!(reason.contains("elongated"), "{reason}"),
+        Err(Error::NotCurveLike(why @ NotCurveLike::NotElongated { share, .. })) => {
+            assert!(share > 0.5, "{why}");
+            assert!(why.to_string().contains("elongated"), "{why}");
+        }
         other => panic!(
             "expected a refusal, got {:?}",
-            other.map(|r| r.params.control_points)
+            other.map(|r| r.curve.params.control_points)
         ),
     }
 }
@@ -80,7 +84,12 @@ fn two_separate_clusters_are_named_with_their_sizes() {
         }
     }
     match run(&pts) {
-        Err(Error::NotCurveLike { reason }) => {
+        Err(Error::NotCurveLike(why @ NotCurveLike::FallsApart { .. })) => {
+            let NotCurveLike::FallsApart { sizes, .. } = &why else {
+                unreachable!()
+            };
+            assert_eq!(sizes, &[1000, 1000]);
+            let reason = why.to_string();
             assert!(
                 reason.contains("2 separate parts") && reason.contains("1000, 1000"),
                 "{reason}"
@@ -88,7 +97,7 @@ fn two_separate_clusters_are_named_with_their_sizes() {
         }
         other => panic!(
             "expected a refusal, got {:?}",
-            other.map(|r| r.params.control_points)
+            other.map(|r| r.curve.params.control_points)
         ),
     }
 }

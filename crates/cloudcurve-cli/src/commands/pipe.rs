@@ -56,7 +56,7 @@ pub fn run(a: &PipeArgs) -> Result<()> {
             outputs.push((path.clone(), b));
         }
     }
-    let spine = pipe.spine.curve();
+    let spine = pipe.spine.bspline();
     let description = cad_description("pipe spine B-spline", spine, &a.input);
     push_cad_outputs(&mut outputs, &cad, spine, &description)?;
     write_files(&outputs)?;
@@ -72,9 +72,9 @@ pub fn run(a: &PipeArgs) -> Result<()> {
             pipe.radius.value,
             pipe.radius.uncertainty,
             if a.radius.is_some() { "given" } else { "estimated" },
-            if pipe.spine.closed { "closed" } else { "open" },
+            if pipe.spine.curve.closed { "closed" } else { "open" },
             pipe.spine_length(),
-            pipe.spine.params.control_points,
+            pipe.spine.curve.params.control_points,
             pipe.surface_error.mean,
             pipe.surface_error.rms,
             pipe.surface_error.max,

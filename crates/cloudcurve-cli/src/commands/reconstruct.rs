@@ -54,29 +54,29 @@ fn finish<const D: usize>(
     let comment = format!("cloudcurve {}", env!("CARGO_PKG_VERSION"));
     if let Some(path) = &a.thin_ply {
         let mut b = Vec::new();
-        io::write_points_ply(&mut b, &rec.thinning.points, &comment)?;
+        io::write_points_ply(&mut b, &rec.cloud.thinning.points, &comment)?;
         outputs.push((path.clone(), b));
     }
     // A closed curve's last sample repeats the first: the polylines close with an edge back
     // to the first point instead of a zero-length edge.
-    let polyline = match rec.samples.split_last() {
-        Some((_, rest)) if rec.closed => rest,
-        _ => &rec.samples[..],
+    let polyline = match rec.curve.samples.split_last() {
+        Some((_, rest)) if rec.curve.closed => rest,
+        _ => &rec.curve.samples[..],
     };
     if let Some(path) = &a.curve_ply {
         let mut b = Vec::new();
-        io::write_polyline_ply(&mut b, polyline, rec.closed, &comment)?;
+        io::write_polyline_ply(&mut b, polyline, rec.curve.closed, &comment)?;
         outputs.push((path.clone(), b));
     }
     if let Some(path) = &a.curve_obj {
         let mut b = Vec::new();
-        io::write_polyline_obj(&mut b, polyline, rec.closed, &comment)?;
+        io::write_polyline_obj(&mut b, polyline, rec.curve.closed, &comment)?;
         outputs.push((path.clone(), b));
     }
     if let Some(path) = &a.samples_csv {
-        let u = rec.curve().sample_parameters(rec.samples.len());
+        let u = rec.bspline().sample_parameters(rec.curve.samples.len());
         let mut b = Vec::new();
-        io::write_samples_csv(&mut b, &rec.samples, Some(&u))?;
+        io::write_samples_csv(&mut b, &rec.curve.samples, Some(&u))?;
         outputs.push((path.clone(), b));
     }
     if let Some(path) = &a.points_ply {
@@ -84,24 +84,24 @@ fn finish<const D: usize>(
         io::write_points_ply(&mut b, input, &comment)?;
         outputs.push((path.clone(), b));
     }
-    let description = cad_description("B-spline", rec.curve(), &a.input);
-    push_cad_outputs(&mut outputs, cad, rec.curve(), &description)?;
+    let description = cad_description("B-spline", rec.bspline(), &a.input);
+    push_cad_outputs(&mut outputs, cad, rec.bspline(), &description)?;
     write_files(&outputs)?;
     if !a.quiet {
-        let last = rec.thinning.passes.last();
+        let last = rec.cloud.thinning.passes.last();
         eprintln!(
             "cloudcurve: {} points ({}D){} → {} passes (last moved {}) → {} ordered points → {} {} B-spline, {} control points, max fit error {:.4} (tolerance {:.4}) → {}",
-            rec.input_points,
+            rec.cloud.input_points,
             D,
-            outlier_note(rec.outliers.rejected.len(), rec.input_points),
-            rec.thinning.passes.len(),
+            outlier_note(rec.cloud.outliers.rejected.len(), rec.cloud.input_points),
+            rec.cloud.thinning.passes.len(),
             last.map(|p| p.moved).unwrap_or(0),
-            rec.ordering.points.len(),
-            if rec.closed { "closed" } else { "open" },
-            ordinal_degree(rec.params.degree),
-            rec.params.control_points,
-            rec.fit.max_error,
-            rec.params.fit_tolerance,
+            rec.curve.ordering.points.len(),
+            if rec.curve.closed { "closed" } else { "open" },
+            ordinal_degree(rec.curve.params.degree),
+            rec.curve.params.control_points,
+            rec.curve.fit.max_error,
+            rec.curve.params.fit_tolerance,
             a.output.display()
         );
     }

@@ -5,7 +5,7 @@ use super::basis::{basis_funs, find_span};
 use super::evaluate::Projector;
 use super::knots::{averaging_knots_open, chord_parameters, periodic_knots, resampled_knots_open};
 use super::BSpline;
-use crate::error::{Error, Result};
+use crate::error::{Error, FitError, Result};
 use crate::point::{add_scaled, dist, scale, sub, validate_finite, Point, Real};
 
 /// Smallest relative Cholesky pivot accepted from the averaging knots of P&T eq. (9.68)
@@ -184,9 +184,7 @@ pub fn fit<const D: usize>(points: &[Point<D>], params: &FitParams) -> Result<Fi
     let magnitude = centre.iter().fold(0.0, |m: Real, c| m.max(c.abs()));
     let coincide = points.iter().all(|q| q == &points[0]);
     if !radius.is_finite() {
-        return Err(Error::Fit(format!(
-            "the points spread too far to measure (radius {radius})"
-        )));
+        return Err(FitError::Overflow { radius }.into());
     }
     if coincide || radius <= 4.0 * Real::EPSILON * magnitude {
         return Err(Error::Degenerate {
@@ -440,9 +438,7 @@ impl<const D: usize> Problem<'_, D> {
         }
         match best {
             Some(b) => Ok(b),
-            None => {
-                Err(last_err.unwrap_or_else(|| Error::Fit("no control point count tried".into())))
-            }
+            None => Err(last_err.unwrap_or_else(|| FitError::NoCountTried.into())),
         }
     }
 }
@@ -575,9 +571,12 @@ pub(crate) fn solve_open<const D: usize>(
             add_smoothing(&mut a, &mut rhs, &rows, lambda, unknown, fixed);
         }
         let (l, ratio) = a.cholesky().ok_or_else(|| {
-            Error::Fit(format!(
-                "singular normal equations for {n} control points of degree {p} and {m} points"
-            ))
+            Error::from(FitError::Singular {
+                periodic: false,
+                control_points: n,
+                degree: p,
+                points: m,
+            })
         })?;
         min_pivot = ratio;
         l.solve_factored(&mut rhs);
@@ -631,10 +630,12 @@ pub(crate) fn solve_closed<const D: usize>(
         add_smoothing(&mut a, &mut rhs, &rows, lambda, unknown, |_| [0.0; D]);
     }
     let (l, _) = a.cholesky().ok_or_else(|| {
-        Error::Fit(format!(
-            "singular periodic normal equations for {nu} control points of degree {p} and {} points",
-            q.len()
-        ))
+        Error::from(FitError::Singular {
+            periodic: true,
+            control_points: nu,
+            degree: p,
+            points: q.len(),
+        })
     })?;
     l.solve_factored(&mut rhs);
     let mut cps = rhs;

@@ -1,7 +1,8 @@
 //! The `cloudcurve-result` JSON document (DESIGN §3).
 
 use crate::point::{Point, Real};
-use crate::reconstruct::Reconstruction;
+use crate::reconstruct::{CloudParams, CurveParams, Reconstruction};
+use crate::subset::Subset;
 use serde::ser::{SerializeSeq, Serializer};
 use serde::Serialize;
 use serde_json::{json, Value};
@@ -33,6 +34,61 @@ struct Curve<'a, const D: usize> {
     control_points: Points<'a, D>,
 }
 
+/// The input index of each thin point: the kept subset's members, written without copying.
+struct Indices<'a>(&'a Subset);
+
+impl Serialize for Indices<'_> {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let mut seq = s.serialize_seq(Some(self.0.len()))?;
+        for i in self.0.iter() {
+            seq.serialize_element(&(i as u32))?;
+        }
+        seq.end()
+    }
+}
+
+/// The `parameters` object: the cloud's and the curve's resolved parameters in one object,
+/// keys in the order of version 1 of the format.
+#[derive(Serialize)]
+struct Parameters<'a> {
+    #[serde(flatten)]
+    thin: &'a crate::mls::thinning::ResolvedThinParams,
+    h: Real,
+    seed: u64,
+    degree: usize,
+    control_points: usize,
+    control_points_automatic: bool,
+    fit_tolerance: Real,
+    closed_requested: Option<bool>,
+    samples: usize,
+    component: Option<usize>,
+    reject_outliers: bool,
+    outlier_k: usize,
+    outlier_factor: Real,
+    outlier_local_factor: Real,
+}
+
+impl<'a> Parameters<'a> {
+    fn new(cloud: &'a CloudParams, curve: &CurveParams) -> Self {
+        Parameters {
+            thin: &cloud.thin,
+            h: cloud.h,
+            seed: cloud.seed,
+            degree: curve.degree,
+            control_points: curve.control_points,
+            control_points_automatic: curve.control_points_automatic,
+            fit_tolerance: curve.fit_tolerance,
+            closed_requested: curve.closed_requested,
+            samples: curve.samples,
+            component: cloud.component,
+            reject_outliers: cloud.reject_outliers,
+            outlier_k: cloud.outlier_k,
+            outlier_factor: cloud.outlier_factor,
+            outlier_local_factor: cloud.outlier_local_factor,
+        }
+    }
+}
+
 /// The document, borrowing the large arrays from the reconstruction: serialising it writes
 /// the points without building a tree of JSON values first (10⁶ thin points would otherwise
 /// cost a few hundred bytes each).
@@ -49,7 +105,8 @@ struct Document<'a, const D: usize> {
     ordered_indices: &'a [u32],
     fit_points: Points<'a, D>,
     thin_points: Points<'a, D>,
-    parameters: Value,
+    thin_indices: Indices<'a>,
+    parameters: Parameters<'a>,
     diagnostics: Value,
     #[serde(skip_serializing_if = "Option::is_none")]
     timings_ms: Option<Value>,
@@ -60,7 +117,8 @@ struct Document<'a, const D: usize> {
 /// half-thickness estimates, the ordering and the fit errors. Small (it holds no point lists),
 /// so bindings can offer it without serialising the whole result.
 pub fn diagnostics<const D: usize>(rec: &Reconstruction<D>) -> Value {
-    let passes: Vec<Value> = rec
+    let (cloud, one) = (&rec.cloud, &rec.curve);
+    let passes: Vec<Value> = cloud
         .thinning
         .passes
         .iter()
@@ -68,40 +126,48 @@ pub fn diagnostics<const D: usize>(rec: &Reconstruction<D>) -> Value {
         .collect();
     json!({
         "outliers": {
-            "applied": rec.outliers.applied,
-            "rejected": rec.outliers.rejected.len(),
-            "median_kth_distance": rec.outliers.median_distance,
-            "threshold": if rec.outliers.applied { Some(rec.outliers.threshold) } else { None },
-            "rejected_indices": &rec.outliers.rejected,
+            "applied": cloud.outliers.applied,
+            "rejected": cloud.outliers.rejected.len(),
+            "median_kth_distance": cloud.outliers.median_distance,
+            "threshold": if cloud.outliers.applied { Some(cloud.outliers.threshold) } else { None },
+            "rejected_indices": &cloud.outliers.rejected,
         },
         "passes": passes,
-        "spacing": rec.thinning.spacing,
-        "half_thickness_estimate": rec.thinning.half_thickness,
+        "spacing": cloud.thinning.spacing,
+        "half_thickness_estimate": cloud.thinning.half_thickness,
         "ordering": {
-            "start": rec.ordering.start,
-            "ordered_points": rec.ordering.points.len(),
-            "unvisited_thin_points": rec.ordering.unvisited,
-            "closed_detected": rec.ordering.closed,
+            "start": one.ordering.start,
+            "ordered_points": one.ordering.points.len(),
+            "unvisited_thin_points": one.ordering.unvisited,
+            "closed_detected": one.ordering.closed,
         },
         "fit": {
-            "control_points": rec.fit.control_points,
-            "max_error": rec.fit.max_error,
-            "rms_error": rec.fit.rms_error,
-            "mean_error": rec.fit.mean_error,
-            "tolerance_met": rec.fit.tolerance_met,
+            "control_points": one.fit.control_points,
+            "max_error": one.fit.max_error,
+            "rms_error": one.fit.rms_error,
+            "mean_error": one.fit.mean_error,
+            "tolerance_met": one.fit.tolerance_met,
         },
     })
 }
 
+/// The `parameters` object of the [`to_json`] document on its own: every value the cloud's
+/// stages and the curve's fit used, automatic ones included.
+pub fn parameters<const D: usize>(rec: &Reconstruction<D>) -> Value {
+    serde_json::to_value(Parameters::new(&rec.cloud.params, &rec.curve.params))
+        .unwrap_or(Value::Null)
+}
+
 fn document<const D: usize>(rec: &Reconstruction<D>, timings: bool) -> Document<'_, D> {
-    let curve = rec.curve();
+    let curve = rec.bspline();
     let (u0, u1) = curve.domain();
+    let (cloud, one) = (&rec.cloud, &rec.curve);
     Document {
         format: "cloudcurve-result",
         version: RESULT_VERSION,
         dimension: D,
-        input_points: rec.input_points,
-        closed: rec.closed,
+        input_points: cloud.input_points,
+        closed: one.closed,
         curve: Curve {
             kind: "bspline",
             degree: curve.degree(),
@@ -110,12 +176,13 @@ fn document<const D: usize>(rec: &Reconstruction<D>, timings: bool) -> Document<
             knots: curve.knots(),
             control_points: Points(curve.control_points()),
         },
-        samples: Points(&rec.samples),
-        ordered_points: Points(&rec.ordering.points),
-        ordered_indices: &rec.ordering.indices,
-        fit_points: Points(&rec.ordering.fit_points),
-        thin_points: Points(&rec.thinning.points),
-        parameters: serde_json::to_value(&rec.params).unwrap_or(Value::Null),
+        samples: Points(&one.samples),
+        ordered_points: Points(&one.ordering.points),
+        ordered_indices: &one.ordering.indices,
+        fit_points: Points(&one.ordering.fit_points),
+        thin_points: Points(&cloud.thinning.points),
+        thin_indices: Indices(&cloud.kept),
+        parameters: Parameters::new(&cloud.params, &one.params),
         diagnostics: diagnostics(rec),
         timings_ms: timings.then(|| serde_json::to_value(rec.timings).unwrap_or(Value::Null)),
     }

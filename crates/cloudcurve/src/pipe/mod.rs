@@ -49,12 +49,15 @@ pub use frames::{rotation_minimising_frames, Frame, Frames};
 pub use radius::{RadiusEstimate, RadiusMethod};
 pub use tube_mesh::{MeshFormat, TubeMesh};
 
-use crate::error::{Error, Result};
+use crate::error::{Bound, Error, Result};
 use crate::linalg::symmetric_eigen;
 use crate::metrics::{distance_summary, Distances};
 use crate::neighbours::NeighbourIndex;
+use crate::ordering::Ordering;
 use crate::point::{dist, validate_finite, Aabb, Point, Real};
-use crate::reconstruct::{reconstruct, ReconstructParams, Reconstruction};
+use crate::reconstruct::{
+    reconstruct, CurveParams, CurveResult, ReconstructParams, Reconstruction,
+};
 use serde::Serialize;
 
 /// Fewest surface points accepted.
@@ -142,8 +145,8 @@ pub struct Criterion {
     pub value: Real,
     /// Threshold.
     pub threshold: Real,
-    /// `"min"` (value must be ≥ threshold) or `"max"` (≤).
-    pub kind: &'static str,
+    /// Which side of the threshold the value must stay on (`"min"`: ≥, `"max"`: ≤, in JSON).
+    pub kind: Bound,
     /// Whether it passed.
     pub passed: bool,
 }
@@ -153,10 +156,11 @@ pub struct Criterion {
 pub struct Pipe {
     /// The radius with its uncertainty.
     pub radius: RadiusEstimate,
-    /// The spine: the curve pipeline's result on the translated cloud of the last round,
-    /// with its fit, samples, `closed` flag and `fit_points` replaced by the refit of
-    /// [`refine::refit_spine`] (`fit_points` are then the bin centroids, and
-    /// `params.control_points`/`params.fit_tolerance` those of the refit).
+    /// The spine: the curve pipeline's cloud stage on the translated cloud of the last round
+    /// ([`Reconstruction::cloud`]) and, as its curve, the refit of [`refine::refit_spine`]:
+    /// fit, samples, open/closed, parameters and fit points (the bin centroids) all describe
+    /// the refit; the ordering is the pipeline's. The pipeline's own count of control points
+    /// is [`Pipe::pipeline_control_points`].
     pub spine: Reconstruction<3>,
     /// What the spine refit did.
     pub refinement: refine::Refinement,
@@ -193,7 +197,7 @@ fn check(
     Err(Error::NotAPipe {
         criterion: c.name,
         value: c.value,
-        comparison: if c.kind == "min" { "<" } else { ">" },
+        bound: Some(c.kind),
         threshold: c.threshold,
         reason: reason(),
     })
@@ -204,8 +208,8 @@ fn min_criterion(name: &'static str, value: Real, threshold: Real) -> Criterion 
         name,
         value,
         threshold,
-        kind: "min",
-        passed: value >= threshold,
+        kind: Bound::Min,
+        passed: Bound::Min.passes(value, threshold),
     }
 }
 
@@ -214,8 +218,8 @@ fn max_criterion(name: &'static str, value: Real, threshold: Real) -> Criterion 
         name,
         value,
         threshold,
-        kind: "max",
-        passed: value <= threshold,
+        kind: Bound::Max,
+        passed: Bound::Max.passes(value, threshold),
     }
 }
 
@@ -379,31 +383,45 @@ pub fn reconstruct_pipe(
             )?;
         }
         let rec = reconstruct(&translated, &params.spine).map_err(|e| match e {
-            Error::NotCurveLike { reason } => Error::NotAPipe {
+            Error::NotCurveLike(why) => Error::NotAPipe {
                 criterion: "spine",
                 value: Real::NAN,
-                comparison: "",
+                bound: None,
                 threshold: Real::NAN,
-                reason: format!("the translated points are not curve-like: {reason}"),
+                reason: format!("the translated points are not curve-like: {why}"),
             },
             e => e,
         })?;
-        let mut rec = rec;
         let (refit, centroids, refinement) = refine::refit_spine(
-            &rec.ordering.fit_points,
-            rec.closed,
+            &rec.curve.ordering.fit_points,
+            rec.curve.closed,
             &translated,
             r,
             params.spine.degree,
         )?;
-        rec.samples = refit.curve.sample(params.spine.samples);
-        rec.closed = refinement.closed;
-        rec.params.control_points = refit.control_points;
-        rec.params.fit_tolerance = refinement.tolerance;
-        rec.ordering.fit_points = centroids;
-        let pipeline_control_points = rec.fit.control_points;
-        rec.fit = refit;
-        let feet = radius::spine_feet(points, rec.curve());
+        let pipeline_control_points = rec.curve.fit.control_points;
+        // The spine is the refit, every field of it: fitted to the bin centroids, with the
+        // refit's count, tolerance and open/closed decision; the ordering is the pipeline's.
+        let spine = CurveResult {
+            params: CurveParams {
+                degree: refit.curve.degree(),
+                control_points: refit.control_points,
+                fit_tolerance: refinement.tolerance,
+                ..rec.curve.params
+            },
+            samples: refit.curve.sample(params.spine.samples),
+            closed: refinement.closed,
+            ordering: Ordering {
+                fit_points: centroids,
+                ..rec.curve.ordering
+            },
+            fit: refit,
+        };
+        let rec = Reconstruction {
+            curve: spine,
+            ..rec
+        };
+        let feet = radius::spine_feet(points, rec.bspline());
         let foot_points: Vec<Point<3>> = feet.iter().map(|f| f.point).collect();
         spine::orient_towards(points, &mut inward, &foot_points);
         let (r_spine, se, used) = radius::spine_radius(&feet);
@@ -483,15 +501,15 @@ impl Pipe {
     /// # Errors
     /// As [`TubeMesh::new`].
     pub fn mesh(&self, segments: usize) -> Result<TubeMesh> {
-        let rings = (8 * self.spine.params.control_points).clamp(64, 2000);
-        TubeMesh::new(self.spine.curve(), self.radius.value, rings, segments)
+        let rings = (8 * self.spine.curve.params.control_points).clamp(64, 2000);
+        TubeMesh::new(self.spine.bspline(), self.radius.value, rings, segments)
     }
 
     /// Length of the spine (of its samples as a polyline).
     pub fn spine_length(&self) -> Real {
-        let s = &self.spine.samples;
+        let s = &self.spine.curve.samples;
         let mut l: Real = s.windows(2).map(|w| dist(&w[0], &w[1])).sum();
-        if self.spine.closed && s.len() > 2 {
+        if self.spine.curve.closed && s.len() > 2 {
             l += dist(&s[s.len() - 1], &s[0]);
         }
         l
@@ -506,23 +524,23 @@ impl Pipe {
     pub fn figure_svg(&self, title: &str) -> String {
         let subtitle = format!(
             "{} surface points · r = {:.5} ± {:.5} · {} thin → {} ordered · {} control points · {} · surface error mean {:.4}, max {:.4}",
-            self.spine.input_points,
+            self.spine.cloud.input_points,
             self.radius.value,
             self.radius.uncertainty,
-            self.spine.thinning.points.len(),
-            self.spine.ordering.points.len(),
-            self.spine.params.control_points,
-            if self.spine.closed { "closed" } else { "open" },
+            self.spine.cloud.thinning.points.len(),
+            self.spine.curve.ordering.points.len(),
+            self.spine.curve.params.control_points,
+            if self.spine.curve.closed { "closed" } else { "open" },
             self.surface_error.mean,
             self.surface_error.max,
         );
         let fig = crate::plot::Figure::new(title)
             .with_subtitle(subtitle)
             .with_input(&self.translated)
-            .with_thin(&self.spine.thinning.points)
-            .with_ordered(&self.spine.ordering.points)
-            .with_curve(&self.spine.samples)
-            .with_closed(self.spine.closed);
+            .with_thin(&self.spine.cloud.thinning.points)
+            .with_ordered(&self.spine.curve.ordering.points)
+            .with_curve(&self.spine.curve.samples)
+            .with_closed(self.spine.curve.closed);
         crate::plot::render_svg(&fig)
     }
 }

@@ -30,7 +30,13 @@ fn check_pipe(shape: Shape3, n: usize, random_signs: bool, seed: u64) {
     .unwrap();
     // Judged against the stretch of the spine the surface points sample (as for curves).
     let truth = supported_span(&s.centre, s.closed, &s.points);
-    let c = compare_polylines(&pipe.spine.samples, pipe.spine.closed, truth, s.closed, r);
+    let c = compare_polylines(
+        &pipe.spine.curve.samples,
+        pipe.spine.curve.closed,
+        truth,
+        s.closed,
+        r,
+    );
     // The generator moves points by r·p·g, |g| a standard normal truncated at 4: E|g| ≈ √(2/π).
     let applied = PERTURBATION * r * (2.0 / std::f64::consts::PI).sqrt();
     let line = format!(
@@ -41,7 +47,7 @@ fn check_pipe(shape: Shape3, n: usize, random_signs: bool, seed: u64) {
         pipe.radius.local_estimate,
         c.hausdorff / r,
         c.mean_distance / r,
-        pipe.spine.closed,
+        pipe.spine.curve.closed,
         pipe.surface_error.mean,
         applied,
     );
@@ -52,7 +58,7 @@ fn check_pipe(shape: Shape3, n: usize, random_signs: bool, seed: u64) {
     );
     assert!(c.hausdorff <= 0.15 * r, "{line}");
     assert!(c.mean_distance <= 0.05 * r, "{line}");
-    assert_eq!(pipe.spine.closed, s.closed, "{line}");
+    assert_eq!(pipe.spine.curve.closed, s.closed, "{line}");
     assert!(pipe.surface_error.mean <= 1.5 * applied, "{line}");
     assert!(!pipe.normals_estimated);
     if random_signs {
@@ -122,7 +128,7 @@ fn random_normal_signs_give_the_same_spine_as_oriented_ones() {
     let c = reconstruct_pipe(&s.points, Some(&flipped), &PipeParams::default()).unwrap();
     assert_eq!(a.radius.value, b.radius.value);
     assert_eq!(a.radius.value, c.radius.value);
-    assert_eq!(a.spine.samples, c.spine.samples);
+    assert_eq!(a.spine.curve.samples, c.spine.curve.samples);
 }
 
 #[test]
@@ -131,7 +137,7 @@ fn pipe_without_normals_estimates_them_and_says_so() {
     let s = pipe_surface(Shape3::Helix, 5000, r, 0.02, false, 3).unwrap();
     let pipe = reconstruct_pipe(&s.points, None, &PipeParams::default()).unwrap();
     assert!(pipe.normals_estimated);
-    let c = compare_polylines(&pipe.spine.samples, false, &s.centre, false, r);
+    let c = compare_polylines(&pipe.spine.curve.samples, false, &s.centre, false, r);
     assert!(
         (pipe.radius.value - r).abs() < 0.01 * r,
         "{}",
@@ -302,7 +308,7 @@ fn mesh_of_a_reconstructed_trefoil_pipe_is_closed_and_near_the_points() {
     let rings = mesh.vertices.len() / 24;
     assert_eq!(mesh.triangles.len(), 2 * rings * 24);
     // Every mesh vertex lies at distance r of the spine.
-    let feet = radius::spine_feet(&mesh.vertices, pipe.spine.curve());
+    let feet = radius::spine_feet(&mesh.vertices, pipe.spine.bspline());
     for f in feet.iter().step_by(17) {
         assert!((f.distance - pipe.radius.value).abs() < 0.02 * pipe.radius.value);
     }
