@@ -1,46 +1,18 @@
 //! The same input and seed give byte-identical output files whatever the number of worker
 //! threads (issue 5, item 4): `RAYON_NUM_THREADS=1` against `=2`, for the JSON and the SVG.
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
-
-/// A scratch directory removed when dropped.
-struct Dir(PathBuf);
-
-impl Dir {
-    fn new(name: &str) -> Dir {
-        let p = std::env::temp_dir().join(format!(
-            "cloudcurve-determinism-{name}-{}",
-            std::process::id()
-        ));
-        let _ = std::fs::remove_dir_all(&p);
-        std::fs::create_dir_all(&p).unwrap();
-        Dir(p)
-    }
-    fn read(&self, f: &str) -> Vec<u8> {
-        std::fs::read(self.0.join(f)).unwrap()
-    }
-}
-
-impl Drop for Dir {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
+use super::util::{command, sample_cloud, stderr, Dir};
+use std::path::Path;
 
 /// Runs `cloudcurve args` in `cwd` with `RAYON_NUM_THREADS=threads`; panics unless it succeeds.
 fn run(args: &[&str], cwd: &Path, threads: &str) {
-    let o = Command::new(env!("CARGO_BIN_EXE_cloudcurve"))
+    let o = command()
         .args(args)
         .env("RAYON_NUM_THREADS", threads)
         .current_dir(cwd)
         .output()
         .unwrap();
-    assert!(
-        o.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    assert!(o.status.success(), "{args:?}: {}", stderr(&o));
 }
 
 /// Reconstructs `input` with one and with two threads and compares the outputs byte for byte.
@@ -59,7 +31,7 @@ fn same_bytes_with_one_and_two_threads(d: &Dir, input: &str) {
                 "7",
                 "-q",
             ],
-            &d.0,
+            d.root(),
             threads,
         );
     }
@@ -75,7 +47,7 @@ fn same_bytes_with_one_and_two_threads(d: &Dir, input: &str) {
 #[test]
 fn spiral_sample_is_byte_identical_on_one_and_two_threads() {
     let d = Dir::new("spiral");
-    let input = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/spiral.xyz");
+    let input = sample_cloud();
     same_bytes_with_one_and_two_threads(&d, input.to_str().unwrap());
 }
 
@@ -93,7 +65,7 @@ fn generated_helix_is_byte_identical_on_one_and_two_threads() {
             "-o",
             "helix.xyz",
         ],
-        &d.0,
+        d.root(),
         "2",
     );
     same_bytes_with_one_and_two_threads(&d, "helix.xyz");

@@ -6,69 +6,16 @@
 //!
 //! `RELIABILITY.md` at the repository root lists every case with the message it prints.
 
+use super::util::{cloudcurve, sample_cloud, stderr, Dir};
 use std::io::Write;
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 use std::time::{Duration, Instant};
-
-/// A scratch directory removed when dropped.
-struct Dir(PathBuf);
-
-impl Dir {
-    fn new(name: &str) -> Dir {
-        let p =
-            std::env::temp_dir().join(format!("cloudcurve-battery-{name}-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&p);
-        std::fs::create_dir_all(&p).unwrap();
-        Dir(p)
-    }
-    fn path(&self, f: &str) -> PathBuf {
-        self.0.join(f)
-    }
-    fn write(&self, f: &str, bytes: impl AsRef<[u8]>) -> PathBuf {
-        let p = self.path(f);
-        std::fs::write(&p, bytes).unwrap();
-        p
-    }
-    /// Names in the directory, sorted.
-    fn entries(&self) -> Vec<String> {
-        let mut names: Vec<String> = std::fs::read_dir(&self.0)
-            .unwrap()
-            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-            .collect();
-        names.sort();
-        names
-    }
-}
-
-impl Drop for Dir {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
-
-fn cloudcurve(args: &[&str], cwd: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_cloudcurve"))
-        .args(args)
-        .current_dir(cwd)
-        .output()
-        .unwrap()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-fn sample_cloud() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/spiral.xyz")
-}
 
 /// Runs `args` in `d` and checks a clean refusal: status 2, exactly one stderr line of the
 /// form `cloudcurve: error: …` containing every string of `expect`, no panic or backtrace
 /// text, and no file in `d` besides those that were there before. Returns the message.
 fn refused(d: &Dir, args: &[&str], expect: &[&str]) -> String {
     let before = d.entries();
-    let o = cloudcurve(args, &d.0);
+    let o = cloudcurve(args, d.root());
     let e = stderr(&o);
     assert_eq!(o.status.code(), Some(2), "{args:?}: {e}");
     let lines: Vec<&str> = e.lines().collect();
@@ -121,10 +68,9 @@ fn refused_parameter(case: &str, flag: &str, expect: &[&str]) -> String {
 /// run succeeds and every sample and control point is finite.
 fn succeeds(d: &Dir, name: &str, text: &str) -> serde_json::Value {
     d.write(name, text);
-    let o = cloudcurve(&["reconstruct", name, "-o", "out.json", "-q"], &d.0);
+    let o = cloudcurve(&["reconstruct", name, "-o", "out.json", "-q"], d.root());
     assert!(o.status.success(), "{name}: {}", stderr(&o));
-    let v: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(d.path("out.json")).unwrap()).unwrap();
+    let v = d.json("out.json");
     let samples = v["samples"].as_array().unwrap();
     assert!(samples.len() >= 2);
     for p in samples
@@ -319,12 +265,12 @@ fn single_300_mb_line() {
     #[cfg(unix)]
     {
         let bin = env!("CARGO_BIN_EXE_cloudcurve");
-        let o = Command::new("sh")
+        let o = std::process::Command::new("sh")
             .arg("-c")
             .arg(format!(
                 "ulimit -v 400000 && exec '{bin}' reconstruct line.xyz -o out.json"
             ))
-            .current_dir(&d.0)
+            .current_dir(d.root())
             .output()
             .unwrap();
         assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
@@ -569,11 +515,10 @@ fn each_part_of_two_clusters_is_reconstructed_with_component() {
         let out = format!("part{k}.json");
         let o = cloudcurve(
             &["reconstruct", "two.xyz", "-o", &out, "-q", "--component", k],
-            &d.0,
+            d.root(),
         );
         assert!(o.status.success(), "--component {k}: {}", stderr(&o));
-        let v: serde_json::Value =
-            serde_json::from_str(&std::fs::read_to_string(d.path(&out)).unwrap()).unwrap();
+        let v = d.json(&out);
         assert_eq!(v["parameters"]["component"], k.parse::<u64>().unwrap());
         for p in v["samples"].as_array().unwrap() {
             let x = coords(p)[0];
@@ -634,11 +579,10 @@ fn scattered_outliers_are_set_aside_and_counted() {
             "-q",
             "--keep-outliers",
         ],
-        &d.0,
+        d.root(),
     );
     assert!(o.status.success(), "{}", stderr(&o));
-    let v: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(d.path("kept.json")).unwrap()).unwrap();
+    let v = d.json("kept.json");
     assert_eq!(v["diagnostics"]["outliers"]["applied"], false);
     assert_eq!(v["diagnostics"]["outliers"]["rejected"], 0);
 }
@@ -751,7 +695,7 @@ fn non_numeric_parameter_is_refused_by_the_parser() {
             "--h0",
             "abc",
         ],
-        &d.0,
+        d.root(),
     );
     assert_eq!(o.status.code(), Some(2));
     let e = stderr(&o);
@@ -792,7 +736,7 @@ fn max_points_limit_names_the_limit_and_the_flag() {
             "1000",
             "-q",
         ],
-        &d.0,
+        d.root(),
     );
     assert!(o.status.success(), "{}", stderr(&o));
     std::fs::remove_file(d.path("out.json")).unwrap();

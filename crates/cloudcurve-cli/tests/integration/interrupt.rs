@@ -8,10 +8,9 @@
 //! so there is time to interrupt it. The tests wait for the process to reach the stage they
 //! interrupt (the input read, a temporary file present) instead of sleeping for a fixed
 //! time, and run one at a time.
-#![cfg(unix)]
 
+use super::util::{command, sample_cloud, stderr, Dir};
 use std::os::unix::process::ExitStatusExt;
-use std::path::{Path, PathBuf};
 use std::process::{Child, Command, ExitStatus, Stdio};
 use std::sync::Mutex;
 use std::time::{Duration, Instant};
@@ -36,65 +35,30 @@ const OUTPUTS: [&str; 6] = [
 /// One heavy run at a time: the tests time their signals against the run's progress.
 static ONE_AT_A_TIME: Mutex<()> = Mutex::new(());
 
-/// A scratch directory removed when dropped.
-struct Dir(PathBuf);
-
-impl Dir {
-    fn new(name: &str) -> Dir {
-        let p = std::env::temp_dir().join(format!(
-            "cloudcurve-interrupt-{name}-{}",
-            std::process::id()
-        ));
-        let _ = std::fs::remove_dir_all(&p);
-        std::fs::create_dir_all(&p).unwrap();
-        Dir(p)
-    }
-
-    fn path(&self, f: &str) -> PathBuf {
-        self.0.join(f)
-    }
-
-    /// The names in the directory, sorted.
-    fn entries(&self) -> Vec<String> {
-        let mut names: Vec<String> = std::fs::read_dir(&self.0)
-            .unwrap()
-            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-            .collect();
-        names.sort();
-        names
-    }
-
-    /// Temporary files of `write_files_atomic` (`.NAME.PID.N.tmp`).
-    fn temporaries(&self) -> Vec<String> {
-        self.entries()
-            .into_iter()
-            .filter(|n| n.starts_with('.') && n.ends_with(".tmp"))
-            .collect()
-    }
-
-    /// Generates the big cloud `big.xyz`.
-    fn with_big_cloud(name: &str) -> Dir {
-        let d = Dir::new(name);
-        let o = Command::new(env!("CARGO_BIN_EXE_cloudcurve"))
-            .args(["generate", "spiral", "-n", POINTS, "--seed", "3"])
-            .args(["-o", "big.xyz"])
-            .current_dir(&d.0)
-            .output()
-            .unwrap();
-        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-        d
-    }
+/// Temporary files of `write_files_atomic` (`.NAME.PID.N.tmp`) in `d`.
+fn temporaries(d: &Dir) -> Vec<String> {
+    d.entries()
+        .into_iter()
+        .filter(|n| n.starts_with('.') && n.ends_with(".tmp"))
+        .collect()
 }
 
-impl Drop for Dir {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
+/// A fresh directory holding the big cloud `big.xyz`.
+fn with_big_cloud(name: &str) -> Dir {
+    let d = Dir::new(name);
+    let o = command()
+        .args(["generate", "spiral", "-n", POINTS, "--seed", "3"])
+        .args(["-o", "big.xyz"])
+        .current_dir(d.root())
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    d
 }
 
 /// Starts `cloudcurve reconstruct big.xyz` with every output, in `d`.
 fn start(d: &Dir) -> Child {
-    Command::new(env!("CARGO_BIN_EXE_cloudcurve"))
+    command()
         .args([
             "reconstruct",
             "big.xyz",
@@ -107,7 +71,7 @@ fn start(d: &Dir) -> Child {
         .args(["--curve-obj", OUTPUTS[4], "--samples-csv", OUTPUTS[5]])
         // Many samples: the JSON, PLY, OBJ and CSV take long enough to write to be caught.
         .args(["--samples", "400000", "--quiet"])
-        .current_dir(&d.0)
+        .current_dir(d.root())
         .stdin(Stdio::null())
         .stdout(Stdio::null())
         .stderr(Stdio::piped())
@@ -160,7 +124,7 @@ fn wait_until_computing(child: &mut Child, d: &Dir) {
 fn wait_for_a_temporary_file(child: &mut Child, d: &Dir) -> bool {
     let begin = Instant::now();
     loop {
-        if !d.temporaries().is_empty() {
+        if !temporaries(d).is_empty() {
             return true;
         }
         if child.try_wait().unwrap().is_some() {
@@ -187,7 +151,7 @@ fn finish(mut child: Child) -> (ExitStatus, String) {
 /// Interrupts a run while it computes: it must die by `signal` and leave only its input.
 fn interrupt_while_computing(name: &str, signal: i32) {
     let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
-    let d = Dir::with_big_cloud(name);
+    let d = with_big_cloud(name);
     let mut child = start(&d);
     wait_until_computing(&mut child, &d);
     send(&child, signal);
@@ -217,7 +181,7 @@ fn sigkill_while_computing_leaves_no_output() {
 /// the status of the interrupted run.
 fn interrupt_while_writing(name: &str, signal: i32) -> (Dir, ExitStatus) {
     let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
-    let d = Dir::with_big_cloud(name);
+    let d = with_big_cloud(name);
     for attempt in 1..=3 {
         for f in OUTPUTS {
             let _ = std::fs::remove_file(d.path(f));
@@ -247,12 +211,12 @@ fn interrupt_while_writing(name: &str, signal: i32) -> (Dir, ExitStatus) {
 fn complete_outputs(d: &Dir) -> Vec<&'static str> {
     let present: Vec<&str> = OUTPUTS.into_iter().filter(|f| d.path(f).exists()).collect();
     if present.contains(&"out.json") {
-        let text = std::fs::read_to_string(d.path("out.json")).unwrap();
+        let text = d.text("out.json");
         let v: serde_json::Value = serde_json::from_str(&text).expect("a complete JSON");
         assert_eq!(v["samples"].as_array().map(Vec::len), Some(400_000));
     }
     if present.contains(&"samples.csv") {
-        let text = std::fs::read_to_string(d.path("samples.csv")).unwrap();
+        let text = d.text("samples.csv");
         assert_eq!(text.lines().count(), 400_001, "header and every sample");
     }
     present
@@ -261,7 +225,7 @@ fn complete_outputs(d: &Dir) -> Vec<&'static str> {
 #[test]
 fn sigint_while_writing_removes_the_temporary_files() {
     let (d, _) = interrupt_while_writing("int-write", SIGINT);
-    assert_eq!(d.temporaries(), Vec::<String>::new());
+    assert_eq!(temporaries(&d), Vec::<String>::new());
     // The handler waits for renames under way, so the outputs are all there or none is.
     let present = complete_outputs(&d);
     assert!(
@@ -274,7 +238,7 @@ fn sigint_while_writing_removes_the_temporary_files() {
 #[test]
 fn sigterm_while_writing_removes_the_temporary_files() {
     let (d, _) = interrupt_while_writing("term-write", SIGTERM);
-    assert_eq!(d.temporaries(), Vec::<String>::new());
+    assert_eq!(temporaries(&d), Vec::<String>::new());
     let present = complete_outputs(&d);
     assert!(
         present.is_empty() || present.len() == OUTPUTS.len(),
@@ -296,7 +260,7 @@ fn sigkill_while_writing_leaves_no_partial_output() {
 #[test]
 fn an_unwritable_second_output_leaves_neither() {
     let d = Dir::new("second");
-    let sample = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/spiral.xyz");
+    let sample = sample_cloud();
     std::fs::create_dir(d.path("fig.svg")).unwrap();
     std::fs::write(d.path("file.txt"), "x").unwrap();
     for (svg, expected) in [
@@ -306,14 +270,14 @@ fn an_unwritable_second_output_leaves_neither() {
             "cannot write file.txt/fig.svg: the output directory file.txt is not a directory",
         ),
     ] {
-        let o = Command::new(env!("CARGO_BIN_EXE_cloudcurve"))
+        let o = command()
             .arg("reconstruct")
             .arg(&sample)
             .args(["-o", "out.json", "--svg", svg])
-            .current_dir(&d.0)
+            .current_dir(d.root())
             .output()
             .unwrap();
-        let stderr = String::from_utf8_lossy(&o.stderr);
+        let stderr = stderr(&o);
         assert_eq!(o.status.code(), Some(2), "{stderr}");
         assert_eq!(stderr.trim_end(), format!("cloudcurve: error: {expected}"));
         assert_eq!(d.entries(), ["fig.svg", "file.txt"], "{svg}");

@@ -1,55 +1,12 @@
 //! Runs the `cloudcurve` binary in temporary directories, as a user would.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-/// A scratch directory removed when dropped (ripgrep's `Dir`).
-struct Dir(PathBuf);
-
-impl Dir {
-    fn new(name: &str) -> Dir {
-        let p = std::env::temp_dir().join(format!("cloudcurve-cli-{name}-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&p);
-        std::fs::create_dir_all(&p).unwrap();
-        Dir(p)
-    }
-    fn path(&self, f: &str) -> PathBuf {
-        self.0.join(f)
-    }
-    fn write(&self, f: &str, text: &str) -> PathBuf {
-        let p = self.path(f);
-        std::fs::write(&p, text).unwrap();
-        p
-    }
-}
-
-impl Drop for Dir {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
-
-fn cloudcurve(args: &[&str], cwd: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_cloudcurve"))
-        .args(args)
-        .current_dir(cwd)
-        .output()
-        .unwrap()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-fn sample_cloud() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/spiral.xyz")
-}
+use super::util::{cloudcurve, command, sample_cloud, stderr, Dir};
 
 #[test]
 fn help_of_every_command_has_an_example() {
     let d = Dir::new("help");
     for cmd in ["reconstruct", "generate", "pipe"] {
-        let o = cloudcurve(&[cmd, "--help"], &d.0);
+        let o = cloudcurve(&[cmd, "--help"], d.root());
         assert!(o.status.success());
         let text = String::from_utf8_lossy(&o.stdout);
         assert!(
@@ -71,11 +28,10 @@ fn reconstruct_sample_writes_result_json_and_svg() {
             "--svg",
             "fig.svg",
         ],
-        &d.0,
+        d.root(),
     );
     assert!(o.status.success(), "{}", stderr(&o));
-    let v: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(d.path("out.json")).unwrap()).unwrap();
+    let v = d.json("out.json");
     assert_eq!(v["format"], "cloudcurve-result");
     assert_eq!(v["version"], 1);
     assert_eq!(v["dimension"], 2);
@@ -97,7 +53,7 @@ fn reconstruct_sample_writes_result_json_and_svg() {
         assert!(v["parameters"][key].is_number(), "parameter {key} missing");
     }
     assert!(v.get("timings_ms").is_none());
-    let svg = std::fs::read_to_string(d.path("fig.svg")).unwrap();
+    let svg = d.text("fig.svg");
     assert!(svg.starts_with("<svg") || svg.starts_with("<?xml"));
 }
 
@@ -108,14 +64,11 @@ fn same_input_and_seed_give_the_same_bytes() {
     for out in ["a.json", "b.json"] {
         let o = cloudcurve(
             &["reconstruct", input.to_str().unwrap(), "-o", out, "-q"],
-            &d.0,
+            d.root(),
         );
         assert!(o.status.success(), "{}", stderr(&o));
     }
-    assert_eq!(
-        std::fs::read(d.path("a.json")).unwrap(),
-        std::fs::read(d.path("b.json")).unwrap()
-    );
+    assert_eq!(d.read("a.json"), d.read("b.json"));
 }
 
 #[test]
@@ -136,7 +89,7 @@ fn bad_parameter_exits_2_names_it_and_writes_nothing() {
                 flag,
                 value,
             ],
-            &d.0,
+            d.root(),
         );
         assert_eq!(o.status.code(), Some(2), "{flag}");
         let e = stderr(&o);
@@ -148,13 +101,13 @@ fn bad_parameter_exits_2_names_it_and_writes_nothing() {
 #[test]
 fn missing_input_and_bad_row_name_the_file_and_line() {
     let d = Dir::new("badinput");
-    let o = cloudcurve(&["reconstruct", "nope.xyz", "-o", "out.json"], &d.0);
+    let o = cloudcurve(&["reconstruct", "nope.xyz", "-o", "out.json"], d.root());
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("nope.xyz"));
     let bad = d.write("bad.xyz", "0 0\n1 1\n2 x\n");
     let o = cloudcurve(
         &["reconstruct", bad.to_str().unwrap(), "-o", "out.json"],
-        &d.0,
+        d.root(),
     );
     assert_eq!(o.status.code(), Some(2));
     let e = stderr(&o);
@@ -169,18 +122,17 @@ fn generate_then_reconstruct_round_trip() {
         &[
             "generate", "ellipse", "-n", "1500", "--seed", "4", "-o", "e.xyz", "--truth", "t.xyz",
         ],
-        &d.0,
+        d.root(),
     );
     assert!(o.status.success(), "{}", stderr(&o));
-    let text = std::fs::read_to_string(d.path("e.xyz")).unwrap();
+    let text = d.text("e.xyz");
     assert_eq!(text.lines().filter(|l| !l.starts_with('#')).count(), 1500);
     assert!(d.path("t.xyz").exists());
-    let o = cloudcurve(&["reconstruct", "e.xyz", "-o", "e.json", "-q"], &d.0);
+    let o = cloudcurve(&["reconstruct", "e.xyz", "-o", "e.json", "-q"], d.root());
     assert!(o.status.success(), "{}", stderr(&o));
-    let v: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(d.path("e.json")).unwrap()).unwrap();
+    let v = d.json("e.json");
     assert_eq!(v["closed"], true);
-    let o = cloudcurve(&["generate", "blob", "-o", "x.xyz"], &d.0);
+    let o = cloudcurve(&["generate", "blob", "-o", "x.xyz"], d.root());
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("blob"));
 }
@@ -202,10 +154,10 @@ fn generate_pipe_then_pipe_writes_radius_spine_and_meshes() {
             "-o",
             "pipe.xyz",
         ],
-        &d.0,
+        d.root(),
     );
     assert!(o.status.success(), "{}", stderr(&o));
-    let first = std::fs::read_to_string(d.path("pipe.xyz")).unwrap();
+    let first = d.text("pipe.xyz");
     assert_eq!(first.lines().next().unwrap().split(' ').count(), 6);
     for mesh in ["pipe.obj", "pipe.ply", "pipe.stl"] {
         let o = cloudcurve(
@@ -219,12 +171,11 @@ fn generate_pipe_then_pipe_writes_radius_spine_and_meshes() {
                 "--mesh",
                 mesh,
             ],
-            &d.0,
+            d.root(),
         );
         assert!(o.status.success(), "{}", stderr(&o));
     }
-    let v: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(d.path("pipe.json")).unwrap()).unwrap();
+    let v = d.json("pipe.json");
     assert_eq!(v["format"], "cloudcurve-result");
     assert_eq!(v["kind"], "pipe");
     assert_eq!(v["closed"], true);
@@ -244,11 +195,9 @@ fn generate_pipe_then_pipe_writes_radius_spine_and_meshes() {
         v["surface_error"]["percentiles"].as_array().unwrap().len(),
         4
     );
-    assert!(std::fs::read_to_string(d.path("pipe.svg"))
-        .unwrap()
-        .starts_with("<svg"));
+    assert!(d.text("pipe.svg").starts_with("<svg"));
 
-    let obj = std::fs::read_to_string(d.path("pipe.obj")).unwrap();
+    let obj = d.text("pipe.obj");
     let vertices = obj.lines().filter(|l| l.starts_with("v ")).count();
     let faces: Vec<&str> = obj.lines().filter(|l| l.starts_with("f ")).collect();
     assert!(vertices > 100 && !faces.is_empty());
@@ -258,10 +207,10 @@ fn generate_pipe_then_pipe_writes_radius_spine_and_meshes() {
             assert!(k >= 1 && k <= vertices);
         }
     }
-    let ply = std::fs::read_to_string(d.path("pipe.ply")).unwrap();
+    let ply = d.text("pipe.ply");
     assert!(ply.contains(&format!("element vertex {vertices}")));
     assert!(ply.contains(&format!("element face {}", faces.len())));
-    let stl = std::fs::read(d.path("pipe.stl")).unwrap();
+    let stl = d.read("pipe.stl");
     let count = u32::from_le_bytes(stl[80..84].try_into().unwrap()) as usize;
     assert_eq!(count, faces.len());
     assert_eq!(stl.len(), 84 + 50 * count);
@@ -274,17 +223,14 @@ fn pipe_output_is_byte_identical_for_the_same_input_and_seed() {
         &[
             "generate", "pipe", "--spine", "helix", "-n", "800", "-o", "p.ply",
         ],
-        &d.0,
+        d.root(),
     );
     assert!(o.status.success(), "{}", stderr(&o));
     for out in ["a.json", "b.json"] {
-        let o = cloudcurve(&["pipe", "p.ply", "-o", out, "--seed", "3", "-q"], &d.0);
+        let o = cloudcurve(&["pipe", "p.ply", "-o", out, "--seed", "3", "-q"], d.root());
         assert!(o.status.success(), "{}", stderr(&o));
     }
-    assert_eq!(
-        std::fs::read(d.path("a.json")).unwrap(),
-        std::fs::read(d.path("b.json")).unwrap()
-    );
+    assert_eq!(d.read("a.json"), d.read("b.json"));
 }
 
 #[test]
@@ -320,7 +266,7 @@ fn sphere_is_refused_by_pipe_with_exit_2_and_no_output() {
             "--svg",
             "out.svg",
         ],
-        &d.0,
+        d.root(),
     );
     assert_eq!(o.status.code(), Some(2));
     let err = stderr(&o);
@@ -339,11 +285,11 @@ fn pipe_rejects_an_unknown_mesh_extension_and_2d_input() {
     d.write("flat.xyz", "0 0\n1 1\n2 0\n");
     let o = cloudcurve(
         &["pipe", "flat.xyz", "-o", "out.json", "--mesh", "m.off"],
-        &d.0,
+        d.root(),
     );
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("mesh"), "{}", stderr(&o));
-    let o = cloudcurve(&["pipe", "flat.xyz", "-o", "out.json"], &d.0);
+    let o = cloudcurve(&["pipe", "flat.xyz", "-o", "out.json"], d.root());
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("3D"), "{}", stderr(&o));
 }
@@ -363,14 +309,11 @@ fn threads_flag_changes_nothing_in_the_output_and_zero_is_refused() {
                 out,
                 "-q",
             ],
-            &d.0,
+            d.root(),
         );
         assert!(o.status.success(), "{}", stderr(&o));
     }
-    assert_eq!(
-        std::fs::read(d.path("one.json")).unwrap(),
-        std::fs::read(d.path("two.json")).unwrap()
-    );
+    assert_eq!(d.read("one.json"), d.read("two.json"));
     let o = cloudcurve(
         &[
             "--threads",
@@ -380,7 +323,7 @@ fn threads_flag_changes_nothing_in_the_output_and_zero_is_refused() {
             "-o",
             "z.json",
         ],
-        &d.0,
+        d.root(),
     );
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("--threads"));
@@ -418,21 +361,20 @@ fn reconstruct_writes_cad_files_input_points_and_samples_with_parameters() {
             "c.obj",
             "-q",
         ],
-        &d.0,
+        d.root(),
     );
     assert!(o.status.success(), "{}", stderr(&o));
-    let v: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(d.path("out.json")).unwrap()).unwrap();
-    let dxf = std::fs::read_to_string(d.path("c.dxf")).unwrap();
+    let v = d.json("out.json");
+    let dxf = d.text("c.dxf");
     assert!(dxf.contains("\nAC1015\n") && dxf.contains("\nSPLINE\n") && dxf.ends_with("EOF\n"));
-    let iges = std::fs::read_to_string(d.path("c.IGS")).unwrap();
+    let iges = d.text("c.IGS");
     assert!(iges.lines().all(|l| l.len() == 80));
     assert!(iges.contains("5Hc.IGS,"), "the file names itself");
     assert!(iges.lines().any(|l| l.starts_with("126,")));
-    let step = std::fs::read_to_string(d.path("c.stp")).unwrap();
+    let step = d.text("c.stp");
     assert!(step.starts_with("ISO-10303-21;") && step.contains("B_SPLINE_CURVE_WITH_KNOTS"));
 
-    let ply = std::fs::read_to_string(d.path("in.ply")).unwrap();
+    let ply = d.text("in.ply");
     assert!(ply.contains("element vertex 1000\n"));
     let first_input = std::fs::read_to_string(&input).unwrap();
     let first_input = first_input
@@ -454,7 +396,7 @@ fn reconstruct_writes_cad_files_input_points_and_samples_with_parameters() {
     };
     assert_eq!(numbers(first_ply)[..2], numbers(first_input)[..2]);
 
-    let csv = std::fs::read_to_string(d.path("s.csv")).unwrap();
+    let csv = d.text("s.csv");
     let mut lines = csv.lines();
     assert_eq!(lines.next(), Some("x,y,u"));
     let rows: Vec<Vec<f64>> = lines.map(csv_row).collect();
@@ -468,10 +410,10 @@ fn reconstruct_writes_cad_files_input_points_and_samples_with_parameters() {
 
     // The spiral is open: n vertices, n − 1 edges, one `l` line through all of them.
     let n = samples.len();
-    let ply = std::fs::read_to_string(d.path("c.ply")).unwrap();
+    let ply = d.text("c.ply");
     assert!(ply.contains(&format!("element vertex {n}\n")));
     assert!(ply.contains(&format!("element edge {}\n", n - 1)));
-    let obj = std::fs::read_to_string(d.path("c.obj")).unwrap();
+    let obj = d.text("c.obj");
     let l = obj.lines().find(|l| l.starts_with("l ")).unwrap();
     assert_eq!(l.split(' ').count(), n + 1);
 }
@@ -483,7 +425,7 @@ fn closed_curve_polylines_do_not_repeat_the_first_point() {
         &[
             "generate", "ellipse", "-n", "1500", "--seed", "4", "-o", "e.xyz",
         ],
-        &d.0,
+        d.root(),
     );
     assert!(o.status.success(), "{}", stderr(&o));
     let o = cloudcurve(
@@ -500,13 +442,13 @@ fn closed_curve_polylines_do_not_repeat_the_first_point() {
             "e.obj",
             "-q",
         ],
-        &d.0,
+        d.root(),
     );
     assert!(o.status.success(), "{}", stderr(&o));
-    let ply = std::fs::read_to_string(d.path("e.ply")).unwrap();
+    let ply = d.text("e.ply");
     assert!(ply.contains("element vertex 499\nproperty"));
     assert!(ply.contains("element edge 499\n") && ply.ends_with("\n497 498\n498 0\n"));
-    let obj = std::fs::read_to_string(d.path("e.obj")).unwrap();
+    let obj = d.text("e.obj");
     assert_eq!(obj.lines().filter(|l| l.starts_with("v ")).count(), 499);
     assert!(obj.trim_end().ends_with(" 498 499 1"));
 }
@@ -526,7 +468,7 @@ fn unknown_cad_extension_exits_2_names_the_parameter_and_writes_nothing() {
             "--cad",
             "curve.3dm",
         ],
-        &d.0,
+        d.root(),
     );
     assert_eq!(o.status.code(), Some(2));
     let e = stderr(&o);
@@ -548,14 +490,14 @@ fn unknown_cad_extension_exits_2_names_the_parameter_and_writes_nothing() {
             "missing/c.igs",
             "-q",
         ],
-        &d.0,
+        d.root(),
     );
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("missing"), "{}", stderr(&o));
     assert!(!d.path("out.json").exists() && !d.path("ok.dxf").exists());
     let o = cloudcurve(
         &["pipe", "p.xyz", "-o", "p.json", "--cad", "spine.obj"],
-        &d.0,
+        d.root(),
     );
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("parameter cad"), "{}", stderr(&o));
@@ -567,7 +509,7 @@ fn cad_files_are_byte_identical_and_dated_by_source_date_epoch() {
     let input = sample_cloud();
     for (dir, epoch) in [("a", None), ("b", None), ("c", Some("1798761599"))] {
         std::fs::create_dir_all(d.path(dir)).unwrap();
-        let mut cmd = Command::new(env!("CARGO_BIN_EXE_cloudcurve"));
+        let mut cmd = command();
         cmd.args([
             "reconstruct",
             input.to_str().unwrap(),
@@ -590,16 +532,16 @@ fn cad_files_are_byte_identical_and_dated_by_source_date_epoch() {
         assert!(o.status.success(), "{}", stderr(&o));
     }
     for f in ["c.igs", "c.step", "c.dxf"] {
-        let a = std::fs::read(d.path(&format!("a/{f}"))).unwrap();
-        assert_eq!(a, std::fs::read(d.path(&format!("b/{f}"))).unwrap(), "{f}");
+        let a = d.read(&format!("a/{f}"));
+        assert_eq!(a, d.read(&format!("b/{f}")), "{f}");
     }
-    let igs = std::fs::read_to_string(d.path("a/c.igs")).unwrap();
+    let igs = d.text("a/c.igs");
     assert!(igs.contains("15H19700101.000000"));
-    let igs = std::fs::read_to_string(d.path("c/c.igs")).unwrap();
+    let igs = d.text("c/c.igs");
     assert!(igs.contains("15H20261231.235959"));
-    let step = std::fs::read_to_string(d.path("c/c.step")).unwrap();
+    let step = d.text("c/c.step");
     assert!(step.contains("'2026-12-31T23:59:59'"));
-    let o = Command::new(env!("CARGO_BIN_EXE_cloudcurve"))
+    let o = command()
         .args([
             "reconstruct",
             input.to_str().unwrap(),
@@ -623,7 +565,7 @@ fn pipe_writes_the_spine_for_cad_and_several_meshes_at_once() {
         &[
             "generate", "pipe", "--spine", "helix", "-n", "1000", "--radius", "0.4", "-o", "p.xyz",
         ],
-        &d.0,
+        d.root(),
     );
     assert!(o.status.success(), "{}", stderr(&o));
     let o = cloudcurve(
@@ -642,24 +584,23 @@ fn pipe_writes_the_spine_for_cad_and_several_meshes_at_once() {
             "m.stl",
             "-q",
         ],
-        &d.0,
+        d.root(),
     );
     assert!(o.status.success(), "{}", stderr(&o));
-    let v: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(d.path("p.json")).unwrap()).unwrap();
+    let v = d.json("p.json");
     let n = v["spine"]["curve"]["control_points"]
         .as_array()
         .unwrap()
         .len();
-    let iges = std::fs::read_to_string(d.path("spine.iges")).unwrap();
+    let iges = d.text("spine.iges");
     let p = iges.lines().find(|l| l.starts_with("126,")).unwrap();
     let fields: Vec<&str> = p.split(',').collect();
     assert_eq!(fields[1].parse::<usize>().unwrap() + 1, n);
-    let dxf = std::fs::read_to_string(d.path("spine.dxf")).unwrap();
+    let dxf = d.text("spine.dxf");
     assert!(dxf.contains(&format!(" 73\n{n}\n")));
-    let obj = std::fs::read_to_string(d.path("m.obj")).unwrap();
+    let obj = d.text("m.obj");
     let faces = obj.lines().filter(|l| l.starts_with("f ")).count();
-    let stl = std::fs::read(d.path("m.stl")).unwrap();
+    let stl = d.read("m.stl");
     assert_eq!(
         u32::from_le_bytes(stl[80..84].try_into().unwrap()) as usize,
         faces
