@@ -115,6 +115,10 @@ impl Default for PipeParams {
     }
 }
 
+/// Vertices per cross-section of [`Pipe::mesh`] when the caller has no preference (the
+/// command line's `--segments`).
+pub const DEFAULT_MESH_SEGMENTS: usize = 32;
+
 impl PipeParams {
     /// Sets [`PipeParams::radius`].
     pub fn with_radius(mut self, radius: Option<Real>) -> Self {
