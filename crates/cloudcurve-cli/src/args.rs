@@ -1,7 +1,47 @@
 //! Raw command-line flags (clap derive). Checked and resolved in `resolve.rs`.
+//!
+//! A flag whose value the library chooses when it is absent is an `Option` without a clap
+//! default: `resolve.rs` starts from the library's parameters and applies only the flags
+//! given, and [`command`] writes the library's value into the flag's help.
 
-use clap::{Args, Parser, Subcommand};
+use crate::resolve;
+use clap::{Args, CommandFactory, FromArgMatches, Parser, Subcommand};
 use std::path::PathBuf;
+
+/// Parses the command line (exiting with clap's message and status 2 on a bad one).
+pub fn parse() -> Cli {
+    let mut cmd = command();
+    let mut matches = cmd.get_matches_mut();
+    Cli::from_arg_matches_mut(&mut matches).unwrap_or_else(|e| e.format(&mut cmd).exit())
+}
+
+/// The command line's definition, with `[default: …]` in the help of every flag whose
+/// default is the library's, rendered from the library's value
+/// ([`resolve::reconstruct_defaults`], [`resolve::pipe_defaults`]).
+pub fn command() -> clap::Command {
+    Cli::command()
+        .mut_subcommand("reconstruct", |c| {
+            with_defaults(c, &resolve::reconstruct_defaults())
+        })
+        .mut_subcommand("pipe", |c| with_defaults(c, &resolve::pipe_defaults()))
+}
+
+/// Appends ` [default: VALUE]` to the help of each flag `(id, VALUE)` of `defaults`, as clap
+/// does for its own defaults. Panics on an id that is not a flag of `cmd`.
+fn with_defaults(mut cmd: clap::Command, defaults: &[(&'static str, String)]) -> clap::Command {
+    for (id, value) in defaults {
+        cmd = cmd.mut_arg(*id, |arg| {
+            let help = arg.get_help().map(ToString::to_string).unwrap_or_default();
+            let long_help = arg.get_long_help().map(ToString::to_string);
+            let arg = arg.help(format!("{help} [default: {value}]"));
+            match long_help {
+                Some(long) => arg.long_help(format!("{long} [default: {value}]")),
+                None => arg,
+            }
+        });
+    }
+    cmd
+}
 
 /// Reconstruct smooth B-spline curves from unorganized, thick 2D/3D point clouds
 /// (In-Kwon Lee, "Curve reconstruction from unorganized points", CAGD 2000).
@@ -53,7 +93,8 @@ pub enum Command {
 /// Flags of `cloudcurve reconstruct`.
 #[derive(Debug, Args)]
 pub struct ReconstructArgs {
-    /// Input cloud: .xyz/.txt/.csv (2, 3 or 6 columns) or .ply; `-` reads standard input.
+    /// Input cloud: .xyz/.txt/.csv/.asc/.pts (2, 3 or 6 columns) or .ply; `-` reads standard
+    /// input.
     pub input: PathBuf,
     /// Output JSON (`cloudcurve-result`), written atomically.
     #[arg(short, long)]
@@ -70,7 +111,7 @@ pub struct ReconstructArgs {
     /// Also write the sampled curve as an OBJ polyline (one `l` element).
     #[arg(long, value_name = "FILE.obj")]
     pub curve_obj: Option<PathBuf>,
-    /// Also write the curve samples as CSV (x,y\[,z\],u: with their curve parameters).
+    /// Also write the curve samples as CSV (x,y[,z],u: with their curve parameters).
     #[arg(long, value_name = "FILE.csv")]
     pub samples_csv: Option<PathBuf>,
     /// Also write the input cloud as PLY (z = 0 for 2D input).
@@ -81,11 +122,11 @@ pub struct ReconstructArgs {
     #[arg(long, value_name = "FILE.dxf|igs|step")]
     pub cad: Vec<PathBuf>,
     /// Refuse input files with more points than this (a guard against absurd inputs).
-    #[arg(long, value_name = "N", default_value_t = cloudcurve::io::DEFAULT_MAX_POINTS)]
-    pub max_points: usize,
+    #[arg(long, value_name = "N")]
+    pub max_points: Option<usize>,
     /// Seed of every random choice (the ordering's start point).
-    #[arg(long, default_value_t = 0)]
-    pub seed: u64,
+    #[arg(long)]
+    pub seed: Option<u64>,
 
     /// Reconstruct only the K-th largest part of a cloud that falls apart into separate parts
     /// (0 = the largest); without it such a cloud is refused with the parts' sizes.
@@ -98,63 +139,69 @@ pub struct ReconstructArgs {
     #[arg(long, help_heading = "Outliers")]
     pub keep_outliers: bool,
     /// Neighbour k of the outlier density test.
-    #[arg(long, default_value_t = 8, help_heading = "Outliers")]
-    pub outlier_k: usize,
-    /// A point is an outlier when its k-th neighbour distance exceeds this multiple of the median.
-    #[arg(long, default_value_t = 4.0, help_heading = "Outliers")]
-    pub outlier_factor: f64,
+    #[arg(long, help_heading = "Outliers")]
+    pub outlier_k: Option<usize>,
+    /// Points closer than this multiple of the median k-th neighbour distance are linked;
+    /// parts of fewer than 2k linked points are outliers.
+    #[arg(long, help_heading = "Outliers")]
+    pub outlier_factor: Option<f64>,
     /// A point is also an outlier when its k-th neighbour distance exceeds this multiple of its
     /// neighbours' median.
-    #[arg(long, default_value_t = 4.0, help_heading = "Outliers")]
-    pub outlier_local_factor: f64,
+    #[arg(long, help_heading = "Outliers")]
+    pub outlier_local_factor: Option<f64>,
 
-    /// Initial MLS radius H₀ [default: 0.4 × radius of a pilot run of Algorithm 2].
+    /// Initial MLS radius H₀ [default: 0.4 × the median radius of a pilot run of Algorithm 2
+    /// with ball neighbourhoods].
     #[arg(long, help_heading = "Thinning")]
     pub h0: Option<f64>,
-    /// Increment ε_h of H in Algorithm 2 [default: H₀/4].
+    /// Increment ε_h of H in Algorithm 2 [default: H₀ / 4].
     #[arg(long, help_heading = "Thinning")]
     pub eps_h: Option<f64>,
     /// Correlation threshold ρ₀ in (0, 1): H grows while ρ < ρ₀.
-    #[arg(long, default_value_t = 0.7, help_heading = "Thinning")]
-    pub rho0: f64,
-    /// Largest H [default: 0.2 × bounding-box diagonal].
+    #[arg(long, help_heading = "Thinning")]
+    pub rho0: Option<f64>,
+    /// Largest H [default: 0.2 × bounding-box diagonal, at least 2 H₀].
     #[arg(long, help_heading = "Thinning")]
     pub h_max: Option<f64>,
     /// Use a fixed H = H₀ instead of Algorithm 2 (the paper's Fig. 8(b)).
     #[arg(long, help_heading = "Thinning")]
     pub fixed_h: bool,
     /// Neighbourhoods along the EMST (Algorithm 1) or plain balls (Fig. 5(a)).
-    #[arg(long, default_value = "emst", value_parser = ["emst", "ball"], help_heading = "Thinning")]
-    pub neighbourhood: String,
+    #[arg(long, value_parser = ["emst", "ball"], help_heading = "Thinning")]
+    pub neighbourhood: Option<String>,
     /// Weight function: cubic (eq. 5) or gaussian (eq. 2).
-    #[arg(long, default_value = "cubic", value_parser = ["cubic", "gaussian"], help_heading = "Thinning")]
-    pub weight: String,
+    #[arg(long, value_parser = ["cubic", "gaussian"], help_heading = "Thinning")]
+    pub weight: Option<String>,
     /// ε* tolerance: a point is moved while its error exceeds it [default: 0.1 × median ε* of pass 1].
     #[arg(long, help_heading = "Thinning")]
     pub tolerance: Option<f64>,
     /// Most thinning passes.
-    #[arg(long, default_value_t = 2, help_heading = "Thinning")]
-    pub passes: usize,
+    #[arg(long, help_heading = "Thinning")]
+    pub passes: Option<usize>,
     /// Fewest neighbours before the correlation is trusted.
-    #[arg(long, default_value_t = 12, help_heading = "Thinning")]
-    pub min_neighbours: usize,
+    #[arg(long, help_heading = "Thinning")]
+    pub min_neighbours: Option<usize>,
     /// A neighbourhood stops growing at this many points.
-    #[arg(long, default_value_t = 3000, help_heading = "Thinning")]
-    pub max_neighbours: usize,
+    #[arg(long, help_heading = "Thinning")]
+    pub max_neighbours: Option<usize>,
     /// Larger clouds are thinned against an order-independent subsample of this many points.
-    #[arg(long, default_value_t = 10_000, help_heading = "Thinning")]
-    pub work_points: usize,
+    #[arg(long, help_heading = "Thinning")]
+    pub work_points: Option<usize>,
 
-    /// Ordering ball radius h (§5) [default: estimated half-thickness].
+    /// Ordering ball radius h (§5) [default: median MLS radius of the last pass, at least
+    /// 3 × the median nearest-neighbour spacing].
     #[arg(long, help_heading = "Ordering and fit")]
     pub h: Option<f64>,
     /// B-spline degree.
-    #[arg(long, default_value_t = 2, help_heading = "Ordering and fit")]
-    pub degree: usize,
-    /// Number of control points [default: fewest meeting --fit-tolerance].
+    #[arg(long, help_heading = "Ordering and fit")]
+    pub degree: Option<usize>,
+    /// Number of control points [default: fewest meeting --fit-tolerance, at most half the fit
+    /// points].
     #[arg(long, help_heading = "Ordering and fit")]
     pub control_points: Option<usize>,
-    /// Largest RMS distance of the fit points from the curve [default: max(0.05 × half-thickness, thin-cloud residual)].
+    /// Largest RMS distance of the fit points from the curve, with an automatic number of
+    /// control points [default: max(0.05 × max(estimated half-thickness, point spacing),
+    /// roughness of the fit points, residual of the thin cloud)].
     #[arg(long, help_heading = "Ordering and fit")]
     pub fit_tolerance: Option<f64>,
     /// Force a closed curve.
@@ -164,8 +211,8 @@ pub struct ReconstructArgs {
     #[arg(long, help_heading = "Ordering and fit")]
     pub open: bool,
     /// Number of curve samples in the result.
-    #[arg(long, default_value_t = 1000, help_heading = "Ordering and fit")]
-    pub samples: usize,
+    #[arg(long, help_heading = "Ordering and fit")]
+    pub samples: Option<usize>,
 
     /// Add per-stage wall times to the JSON (makes the output differ between runs).
     #[arg(long)]
@@ -178,7 +225,8 @@ pub struct ReconstructArgs {
 /// Flags of `cloudcurve generate`.
 #[derive(Debug, Args)]
 pub struct GenerateArgs {
-    /// Shape: sine, spiral, arc, ellipse (2D); helix, trefoil, spiral3 (3D).
+    /// Shape: sine, spiral, arc, ellipse (2D); helix, trefoil, spiral3 (3D); pipe (points with
+    /// normals on a pipe surface around --spine).
     pub shape: String,
     /// Number of points.
     #[arg(short = 'n', long, default_value_t = 1000)]
@@ -242,14 +290,14 @@ pub struct PipeArgs {
     #[arg(long)]
     pub radius: Option<f64>,
     /// Refuse input files with more points than this (a guard against absurd inputs).
-    #[arg(long, value_name = "N", default_value_t = cloudcurve::io::DEFAULT_MAX_POINTS)]
-    pub max_points: usize,
+    #[arg(long, value_name = "N")]
+    pub max_points: Option<usize>,
     /// Seed of every random choice (the spine ordering's start point).
-    #[arg(long, default_value_t = 0)]
-    pub seed: u64,
+    #[arg(long)]
+    pub seed: Option<u64>,
     /// Vertices per cross-section of the mesh.
-    #[arg(long, default_value_t = 32)]
-    pub segments: usize,
+    #[arg(long)]
+    pub segments: Option<usize>,
     /// Add per-stage wall times to the JSON (makes the output differ between runs).
     #[arg(long)]
     pub timings: bool,

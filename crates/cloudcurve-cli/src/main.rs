@@ -6,11 +6,10 @@ mod commands;
 mod progress;
 mod resolve;
 
-use clap::Parser;
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
-    let cli = args::Cli::parse();
+    let cli = args::parse();
     #[cfg(unix)]
     remove_temporary_files_on_signals();
     match run(cli) {

@@ -1,49 +1,270 @@
 //! Raw flags → library parameters (ripgrep's LowArgs → HiArgs step). Range checks live in the
 //! library, which names the offending parameter; this only maps spellings.
+//!
+//! Every default is the library's: the parameters start from its `Default` values and only
+//! the flags given change them. The `*_defaults` functions render those same values for the
+//! help (`[default: …]`), so the help cannot disagree with what a run uses.
 
-use crate::args::ReconstructArgs;
+use crate::args::{PipeArgs, ReconstructArgs};
 use anyhow::{anyhow, Result};
-use cloudcurve::mls::ThinParams;
-use cloudcurve::outliers::OutlierParams;
+use cloudcurve::io::ReadOptions;
+use cloudcurve::pipe::{PipeParams, DEFAULT_MESH_SEGMENTS};
 use cloudcurve::reconstruct::ReconstructParams;
 
 /// Builds the pipeline parameters from the `reconstruct` flags.
 pub fn reconstruct_params(a: &ReconstructArgs) -> Result<ReconstructParams> {
-    let thin = ThinParams {
-        h0: a.h0,
-        eps_h: a.eps_h,
-        rho0: a.rho0,
-        h_max: a.h_max,
-        adaptive: !a.fixed_h,
-        neighbourhood: a.neighbourhood.parse().map_err(|e: String| anyhow!(e))?,
-        weight: a.weight.parse().map_err(|e: String| anyhow!(e))?,
-        tolerance: a.tolerance,
-        max_passes: a.passes,
-        min_neighbours: a.min_neighbours,
-        max_neighbours: a.max_neighbours,
-        work_points: a.work_points,
-    };
-    Ok(ReconstructParams {
-        thin,
-        order_h: a.h,
-        seed: a.seed,
-        degree: a.degree,
-        control_points: a.control_points,
-        fit_tolerance: a.fit_tolerance,
-        closed: if a.closed {
-            Some(true)
-        } else if a.open {
-            Some(false)
-        } else {
-            None
-        },
-        samples: a.samples,
-        component: a.component,
-        outliers: OutlierParams {
-            enabled: !a.keep_outliers,
-            k: a.outlier_k,
-            factor: a.outlier_factor,
-            local_factor: a.outlier_local_factor,
-        },
-    })
+    let mut p = ReconstructParams::default();
+    let thin = &mut p.thin;
+    if let Some(x) = a.h0 {
+        thin.h0 = Some(x);
+    }
+    if let Some(x) = a.eps_h {
+        thin.eps_h = Some(x);
+    }
+    if let Some(x) = a.rho0 {
+        thin.rho0 = x;
+    }
+    if let Some(x) = a.h_max {
+        thin.h_max = Some(x);
+    }
+    if a.fixed_h {
+        thin.adaptive = false;
+    }
+    if let Some(x) = &a.neighbourhood {
+        thin.neighbourhood = x.parse().map_err(|e: String| anyhow!(e))?;
+    }
+    if let Some(x) = &a.weight {
+        thin.weight = x.parse().map_err(|e: String| anyhow!(e))?;
+    }
+    if let Some(x) = a.tolerance {
+        thin.tolerance = Some(x);
+    }
+    if let Some(x) = a.passes {
+        thin.max_passes = x;
+    }
+    if let Some(x) = a.min_neighbours {
+        thin.min_neighbours = x;
+    }
+    if let Some(x) = a.max_neighbours {
+        thin.max_neighbours = x;
+    }
+    if let Some(x) = a.work_points {
+        thin.work_points = x;
+    }
+
+    if let Some(x) = a.h {
+        p.order_h = Some(x);
+    }
+    if let Some(x) = a.seed {
+        p.seed = x;
+    }
+    if let Some(x) = a.degree {
+        p.degree = x;
+    }
+    if let Some(x) = a.control_points {
+        p.control_points = Some(x);
+    }
+    if let Some(x) = a.fit_tolerance {
+        p.fit_tolerance = Some(x);
+    }
+    if a.closed {
+        p.closed = Some(true);
+    } else if a.open {
+        p.closed = Some(false);
+    }
+    if let Some(x) = a.samples {
+        p.samples = x;
+    }
+    if let Some(x) = a.component {
+        p.component = Some(x);
+    }
+
+    let outliers = &mut p.outliers;
+    if a.keep_outliers {
+        outliers.enabled = false;
+    }
+    if let Some(x) = a.outlier_k {
+        outliers.k = x;
+    }
+    if let Some(x) = a.outlier_factor {
+        outliers.factor = x;
+    }
+    if let Some(x) = a.outlier_local_factor {
+        outliers.local_factor = x;
+    }
+    Ok(p)
+}
+
+/// Builds the pipe parameters from the `pipe` flags.
+pub fn pipe_params(a: &PipeArgs) -> PipeParams {
+    let mut p = PipeParams::default();
+    if let Some(x) = a.radius {
+        p.radius = Some(x);
+    }
+    if let Some(x) = a.seed {
+        p.spine.seed = x;
+    }
+    p
+}
+
+/// Vertices per cross-section of the `pipe` mesh.
+pub fn mesh_segments(a: &PipeArgs) -> usize {
+    a.segments.unwrap_or(DEFAULT_MESH_SEGMENTS)
+}
+
+/// The readers' limits: the library's, with `--max-points` when given.
+pub fn read_options(max_points: Option<usize>) -> ReadOptions {
+    let options = ReadOptions::default();
+    match max_points {
+        Some(n) => options.with_max_points(n),
+        None => options,
+    }
+}
+
+/// The library's value of every `reconstruct` flag that has one, by clap id (the field of
+/// [`ReconstructArgs`]), as the help shows it.
+pub fn reconstruct_defaults() -> Vec<(&'static str, String)> {
+    let p = ReconstructParams::default();
+    let (thin, outliers) = (&p.thin, &p.outliers);
+    vec![
+        ("max_points", ReadOptions::default().max_points.to_string()),
+        ("seed", p.seed.to_string()),
+        ("outlier_k", outliers.k.to_string()),
+        ("outlier_factor", outliers.factor.to_string()),
+        ("outlier_local_factor", outliers.local_factor.to_string()),
+        ("rho0", thin.rho0.to_string()),
+        ("neighbourhood", thin.neighbourhood.name().to_string()),
+        ("weight", thin.weight.name().to_string()),
+        ("passes", thin.max_passes.to_string()),
+        ("min_neighbours", thin.min_neighbours.to_string()),
+        ("max_neighbours", thin.max_neighbours.to_string()),
+        ("work_points", thin.work_points.to_string()),
+        ("degree", p.degree.to_string()),
+        ("samples", p.samples.to_string()),
+    ]
+}
+
+/// The library's value of every `pipe` flag that has one, by clap id (the field of
+/// [`PipeArgs`]), as the help shows it.
+pub fn pipe_defaults() -> Vec<(&'static str, String)> {
+    vec![
+        ("max_points", ReadOptions::default().max_points.to_string()),
+        ("seed", PipeParams::default().spine.seed.to_string()),
+        ("segments", DEFAULT_MESH_SEGMENTS.to_string()),
+    ]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::args::{Cli, Command};
+    use clap::Parser;
+
+    fn reconstruct(flags: &[&str]) -> ReconstructParams {
+        let args = ["cloudcurve", "reconstruct", "in.xyz", "-o", "out.json"];
+        let cli = Cli::try_parse_from(args.iter().chain(flags)).unwrap();
+        match cli.command {
+            Command::Reconstruct(a) => reconstruct_params(&a).unwrap(),
+            _ => unreachable!(),
+        }
+    }
+
+    fn pipe(flags: &[&str]) -> (PipeParams, usize, ReadOptions) {
+        let args = ["cloudcurve", "pipe", "in.xyz", "-o", "out.json"];
+        let cli = Cli::try_parse_from(args.iter().chain(flags)).unwrap();
+        match cli.command {
+            Command::Pipe(a) => (
+                pipe_params(&a),
+                mesh_segments(&a),
+                read_options(a.max_points),
+            ),
+            _ => unreachable!(),
+        }
+    }
+
+    #[test]
+    fn without_flags_the_parameters_are_the_library_defaults() {
+        assert_eq!(reconstruct(&[]), ReconstructParams::default());
+        let (params, segments, options) = pipe(&[]);
+        assert_eq!(params, PipeParams::default());
+        assert_eq!(segments, DEFAULT_MESH_SEGMENTS);
+        assert_eq!(options, ReadOptions::default());
+    }
+
+    #[test]
+    fn every_reconstruct_flag_sets_its_parameter() {
+        let p = reconstruct(&[
+            "--h0=0.5",
+            "--eps-h=0.125",
+            "--rho0=0.8",
+            "--h-max=9",
+            "--fixed-h",
+            "--neighbourhood=ball",
+            "--weight=gaussian",
+            "--tolerance=0.01",
+            "--passes=3",
+            "--min-neighbours=7",
+            "--max-neighbours=500",
+            "--work-points=1234",
+            "--h=0.25",
+            "--seed=5",
+            "--degree=3",
+            "--control-points=20",
+            "--fit-tolerance=0.02",
+            "--closed",
+            "--samples=77",
+            "--component=1",
+            "--keep-outliers",
+            "--outlier-k=5",
+            "--outlier-factor=6",
+            "--outlier-local-factor=7",
+        ]);
+        let mut want = ReconstructParams::default();
+        want.thin.h0 = Some(0.5);
+        want.thin.eps_h = Some(0.125);
+        want.thin.rho0 = 0.8;
+        want.thin.h_max = Some(9.0);
+        want.thin.adaptive = false;
+        want.thin.neighbourhood = "ball".parse().unwrap();
+        want.thin.weight = "gaussian".parse().unwrap();
+        want.thin.tolerance = Some(0.01);
+        want.thin.max_passes = 3;
+        want.thin.min_neighbours = 7;
+        want.thin.max_neighbours = 500;
+        want.thin.work_points = 1234;
+        want.order_h = Some(0.25);
+        want.seed = 5;
+        want.degree = 3;
+        want.control_points = Some(20);
+        want.fit_tolerance = Some(0.02);
+        want.closed = Some(true);
+        want.samples = 77;
+        want.component = Some(1);
+        want.outliers.enabled = false;
+        want.outliers.k = 5;
+        want.outliers.factor = 6.0;
+        want.outliers.local_factor = 7.0;
+        assert_eq!(p, want);
+        assert_eq!(reconstruct(&["--open"]).closed, Some(false));
+    }
+
+    #[test]
+    fn every_pipe_flag_sets_its_parameter() {
+        let (p, segments, options) = pipe(&[
+            "--radius=0.5",
+            "--seed=9",
+            "--segments=7",
+            "--max-points=99",
+        ]);
+        let want = PipeParams::default().with_radius(Some(0.5)).with_seed(9);
+        assert_eq!(p, want);
+        assert_eq!(segments, 7);
+        assert_eq!(options, ReadOptions::default().with_max_points(99));
+    }
+
+    #[test]
+    fn the_help_defaults_name_existing_flags() {
+        // `args::command` panics on an id that is not a flag; clap checks the rest.
+        crate::args::command().debug_assert();
+    }
 }

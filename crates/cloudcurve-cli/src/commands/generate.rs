@@ -13,13 +13,13 @@ pub fn run(a: &GenerateArgs) -> Result<()> {
         "constant" => Thickness::Constant,
         _ => Thickness::Varying { ratio: a.ratio },
     };
-    let params = GenerateParams {
-        points: a.points,
-        seed: a.seed,
-        thickness,
-        half_thickness: a.half_thickness,
-        ..GenerateParams::default()
-    };
+    let mut params = GenerateParams::default()
+        .with_points(a.points)
+        .with_seed(a.seed)
+        .with_thickness(thickness);
+    if let Some(h) = a.half_thickness {
+        params = params.with_half_thickness(h);
+    }
     if a.shape.eq_ignore_ascii_case("pipe") {
         let spine: Shape3 = a.spine.parse()?;
         let radius = a.radius.unwrap_or(spine.default_half_thickness());

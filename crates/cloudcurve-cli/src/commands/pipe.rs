@@ -2,9 +2,10 @@
 
 use super::{about_input, cad_description, cad_formats, push_cad_outputs, write_files};
 use crate::args::PipeArgs;
+use crate::resolve::{mesh_segments, pipe_params, read_options};
 use anyhow::{bail, Result};
 use cloudcurve::io;
-use cloudcurve::pipe::{reconstruct_pipe, MeshFormat, PipeParams};
+use cloudcurve::pipe::{reconstruct_pipe, MeshFormat};
 use std::path::PathBuf;
 
 /// Runs the command.
@@ -16,7 +17,7 @@ pub fn run(a: &PipeArgs) -> Result<()> {
         .map(|p| Ok((p.clone(), MeshFormat::from_path(p)?)))
         .collect::<Result<Vec<_>>>()?;
     let cad = cad_formats(&a.cad)?;
-    let options = io::ReadOptions::default().with_max_points(a.max_points);
+    let options = read_options(a.max_points);
     let table = io::read_points_with(&a.input, &options)?;
     if table.dimension != 3 {
         bail!(
@@ -26,9 +27,7 @@ pub fn run(a: &PipeArgs) -> Result<()> {
         );
     }
     let points = table.points::<3>();
-    let params = PipeParams::default()
-        .with_radius(a.radius)
-        .with_seed(a.seed);
+    let params = pipe_params(a);
     let pipe = reconstruct_pipe(&points, table.normals.as_deref(), &params)
         .map_err(|e| about_input(e, &table.source_name))?;
 
@@ -43,7 +42,7 @@ pub fn run(a: &PipeArgs) -> Result<()> {
     }
     let mut triangles = 0;
     if !meshes.is_empty() {
-        let mesh = pipe.mesh(a.segments)?;
+        let mesh = pipe.mesh(mesh_segments(a))?;
         triangles = mesh.triangles.len();
         let comment = format!(
             "cloudcurve {} pipe r={}",

@@ -2,7 +2,7 @@
 
 use super::{about_input, cad_description, cad_formats, push_cad_outputs, write_files};
 use crate::args::ReconstructArgs;
-use crate::resolve::reconstruct_params;
+use crate::resolve::{read_options, reconstruct_params};
 use anyhow::{bail, Result};
 use cloudcurve::io::{self, result_json, CurveFormat};
 use cloudcurve::reconstruct::{reconstruct_with, Reconstruction};
@@ -13,7 +13,7 @@ pub fn run(a: &ReconstructArgs) -> Result<()> {
     let params = reconstruct_params(a)?;
     // Check the CAD extensions before the (long) reconstruction.
     let cad = cad_formats(&a.cad)?;
-    let options = io::ReadOptions::default().with_max_points(a.max_points);
+    let options = read_options(a.max_points);
     let table = io::read_points_with(&a.input, &options)?;
     let bars = crate::progress::Bars::new(a.quiet);
     match table.dimension {
