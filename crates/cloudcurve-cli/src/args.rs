@@ -270,7 +270,8 @@ pub struct GenerateArgs {
 /// Flags of `cloudcurve pipe`.
 #[derive(Debug, Args)]
 pub struct PipeArgs {
-    /// Input: 6 columns x y z nx ny nz, 3 columns (normals estimated) or .ply; `-` = stdin.
+    /// Input: .xyz/.txt/.csv/.asc/.pts with 6 columns x y z nx ny nz or 3 (normals estimated),
+    /// or .ply; `-` reads standard input.
     pub input: PathBuf,
     /// Output JSON (`cloudcurve-result` with `radius`, `spine`, `surface_error`), atomically.
     #[arg(short, long)]
