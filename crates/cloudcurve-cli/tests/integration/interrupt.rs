@@ -222,9 +222,10 @@ fn complete_outputs(d: &Dir) -> Vec<&'static str> {
     present
 }
 
-#[test]
-fn sigint_while_writing_removes_the_temporary_files() {
-    let (d, _) = interrupt_while_writing("int-write", SIGINT);
+/// Interrupts a run while it writes by a signal it handles: no temporary file stays, and the
+/// outputs are all there or none is.
+fn handled_signal_while_writing(name: &str, signal: i32) {
+    let (d, _) = interrupt_while_writing(name, signal);
     assert_eq!(temporaries(&d), Vec::<String>::new());
     // The handler waits for renames under way, so the outputs are all there or none is.
     let present = complete_outputs(&d);
@@ -236,15 +237,13 @@ fn sigint_while_writing_removes_the_temporary_files() {
 }
 
 #[test]
+fn sigint_while_writing_removes_the_temporary_files() {
+    handled_signal_while_writing("int-write", SIGINT);
+}
+
+#[test]
 fn sigterm_while_writing_removes_the_temporary_files() {
-    let (d, _) = interrupt_while_writing("term-write", SIGTERM);
-    assert_eq!(temporaries(&d), Vec::<String>::new());
-    let present = complete_outputs(&d);
-    assert!(
-        present.is_empty() || present.len() == OUTPUTS.len(),
-        "part of the outputs: {:?}",
-        d.entries()
-    );
+    handled_signal_while_writing("term-write", SIGTERM);
 }
 
 #[test]
