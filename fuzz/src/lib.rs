@@ -452,34 +452,21 @@ impl Params {
     /// The parameters for a cloud of diagonal `diagonal`.
     pub fn resolve(&self, diagonal: Real) -> ReconstructParams {
         let d = ThinParams::default();
-        let thin = ThinParams {
-            h0: self.h0.resolve(diagonal),
-            eps_h: self.eps_h.resolve(diagonal),
-            rho0: match self.rho0 {
+        let thin = ThinParams::default().with_h0(self.h0.resolve(diagonal)).with_eps_h(self.eps_h.resolve(diagonal)).with_rho0(match self.rho0 {
                 Share::Default => d.rho0,
                 Share::Fraction(v) => Real::from(v) / 65535.0,
                 Share::Raw(x) => x,
-            },
-            h_max: self.h_max.resolve(diagonal),
-            adaptive: self.adaptive,
-            neighbourhood: if self.ball {
+            }).with_h_max(self.h_max.resolve(diagonal)).with_adaptive(self.adaptive).with_neighbourhood(if self.ball {
                 Neighbourhood::Ball
             } else {
                 Neighbourhood::Emst
-            },
-            weight: if self.gaussian {
+            }).with_weight(if self.gaussian {
                 Weight::Gaussian
             } else {
                 Weight::Cubic
-            },
-            tolerance: self.tolerance.resolve(diagonal),
-            max_passes: usize::from(self.max_passes % 5),
-            min_neighbours: self.min_neighbours.map_or(d.min_neighbours, usize::from),
-            max_neighbours: self.max_neighbours.map_or(d.max_neighbours, usize::from),
-            work_points: self
+            }).with_tolerance(self.tolerance.resolve(diagonal)).with_max_passes(usize::from(self.max_passes % 5)).with_min_neighbours(self.min_neighbours.map_or(d.min_neighbours, usize::from)).with_max_neighbours(self.max_neighbours.map_or(d.max_neighbours, usize::from)).with_work_points(self
                 .work_points
-                .map_or(d.work_points, |w| usize::from(w % 400)),
-        };
+                .map_or(d.work_points, |w| usize::from(w % 400)));
         ReconstructParams::default().with_thin(thin).with_order_h(self.order_h.resolve(diagonal)).with_seed(self.seed).with_degree(self.degree.map_or(2, |p| usize::from(p % 7))).with_control_points(self.control_points.map(usize::from)).with_fit_tolerance(self.fit_tolerance.resolve(diagonal)).with_closed(self.closed).with_samples(self.samples.map_or(50, |s| usize::from(s % 600)))
     }
 }

@@ -19,7 +19,7 @@ use cloudcurve::bspline::{fit, FitParams};
 use cloudcurve::emst::Emst;
 use cloudcurve::io::{read_points, result_json, write_atomic};
 use cloudcurve::metrics::compare_polylines;
-use cloudcurve::mls::{thin, ThinParams};
+use cloudcurve::mls::thin;
 use cloudcurve::ordering::{order, OrderParams};
 use cloudcurve::point::{Aabb, Point};
 use cloudcurve::reconstruct::{reconstruct, ReconstructParams};
@@ -163,10 +163,7 @@ fn run_d<const D: usize>(job: &SingleJob, pts: Vec<Point<D>>, read: Cost) -> Res
     if pts.len() <= job.pass_detail_max {
         let mut previous = Cost::default();
         for k in 1..=passes.len() {
-            let tp = ThinParams {
-                max_passes: k,
-                ..params.thin.clone()
-            };
+            let tp = params.thin.clone().with_max_passes(k);
             let (th, c) = timed(|| thin(&local, &tp));
             th.context("thinning alone")?;
             passes[k - 1].cost = Some(c.minus(previous));
@@ -175,19 +172,14 @@ fn run_d<const D: usize>(job: &SingleJob, pts: Vec<Point<D>>, read: Cost) -> Res
         thinning_alone = Some(previous);
     }
 
-    let order_params = OrderParams {
-        seed: job.seed,
-        ..OrderParams::new(rec.cloud.params.h)
-    };
+    let order_params = OrderParams::new(rec.cloud.params.h).with_seed(job.seed);
     let (o, ordering) = timed(|| order(&rec.cloud.thinning.points, &order_params));
     o.context("ordering alone")?;
-    let fit_params = FitParams {
-        degree: rec.curve.params.degree,
-        control_points: None,
-        tolerance: rec.curve.params.fit_tolerance,
-        closed: rec.curve.closed,
-        ..FitParams::default()
-    };
+    let fit_params = FitParams::default()
+        .with_degree(rec.curve.params.degree)
+        .with_control_points(None)
+        .with_tolerance(rec.curve.params.fit_tolerance)
+        .with_closed(rec.curve.closed);
     let (f, fit_cost) = timed(|| fit(&rec.curve.ordering.fit_points, &fit_params));
     f.context("fit alone")?;
 

@@ -260,24 +260,25 @@ fn params_from_keywords(
     component: Option<usize>,
     outliers: OutlierParams,
 ) -> cloudcurve::Result<ReconstructParams> {
-    let thin = ThinParams {
-        h0,
-        eps_h,
-        rho0,
-        h_max,
-        adaptive: !fixed_h,
-        neighbourhood: neighbourhood.parse().map_err(|reason: String| {
+    let thin = ThinParams::default()
+        .with_h0(h0)
+        .with_eps_h(eps_h)
+        .with_rho0(rho0)
+        .with_h_max(h_max)
+        .with_adaptive(!fixed_h)
+        .with_neighbourhood(neighbourhood.parse().map_err(|reason: String| {
             invalid("neighbourhood", format!("{neighbourhood:?}"), reason)
-        })?,
-        weight: weight
-            .parse()
-            .map_err(|reason: String| invalid("weight", format!("{weight:?}"), reason))?,
-        tolerance,
-        max_passes: passes,
-        min_neighbours,
-        max_neighbours,
-        work_points,
-    };
+        })?)
+        .with_weight(
+            weight
+                .parse()
+                .map_err(|reason: String| invalid("weight", format!("{weight:?}"), reason))?,
+        )
+        .with_tolerance(tolerance)
+        .with_max_passes(passes)
+        .with_min_neighbours(min_neighbours)
+        .with_max_neighbours(max_neighbours)
+        .with_work_points(work_points);
     Ok(ReconstructParams::default()
         .with_thin(thin)
         .with_order_h(h)
@@ -454,12 +455,11 @@ pub fn reconstruct(
         samples,
         seed,
         component,
-        OutlierParams {
-            enabled: !keep_outliers,
-            k: outlier_k,
-            factor: outlier_factor,
-            local_factor: outlier_local_factor,
-        },
+        OutlierParams::default()
+            .with_enabled(!keep_outliers)
+            .with_k(outlier_k)
+            .with_factor(outlier_factor)
+            .with_local_factor(outlier_local_factor),
     )
     .map_err(|e| library_error(py, e))?;
     let rec = match cloud(points, "points")? {

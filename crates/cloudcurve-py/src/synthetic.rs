@@ -180,13 +180,11 @@ pub fn generate(
             ))
         }
     };
-    let params = GenerateParams {
-        points: n,
-        seed,
-        thickness,
-        half_thickness,
-        ..GenerateParams::default()
-    };
+    let mut params = GenerateParams::default()
+        .with_points(n)
+        .with_seed(seed)
+        .with_thickness(thickness);
+    params.half_thickness = half_thickness;
     let made = if shape.eq_ignore_ascii_case("pipe") {
         let spine: Shape3 = spine.parse().map_err(|e| library_error(py, e))?;
         let radius = radius.unwrap_or(spine.default_half_thickness());

@@ -73,11 +73,7 @@ fn main() {
         .map(PathBuf::from)
         .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/figures"));
     std::fs::create_dir_all(&dir).unwrap_or_else(|e| panic!("{}: {e}", dir.display()));
-    let params = GenerateParams {
-        points: POINTS,
-        seed: 1,
-        ..Default::default()
-    };
+    let params = GenerateParams::default().with_points(POINTS).with_seed(1);
     stages(&dir, "spiral", &curve2(Shape2::Spiral, &params).unwrap());
     stages(&dir, "helix", &tube3(Shape3::Helix, &params).unwrap());
 }

@@ -117,12 +117,10 @@ fn main() {
             ("constant", Thickness::Constant),
             ("varying 3×", Thickness::Varying { ratio: 3.0 }),
         ] {
-            let p = GenerateParams {
-                points: n,
-                seed,
-                thickness: th,
-                ..GenerateParams::default()
-            };
+            let p = GenerateParams::default()
+                .with_points(n)
+                .with_seed(seed)
+                .with_thickness(th);
             for shape in Shape2::ALL {
                 let syn = curve2(shape, &p).unwrap();
                 row(&syn, seed, n, thick, |s, c| {

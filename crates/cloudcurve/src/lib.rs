@@ -15,23 +15,27 @@
 //! use cloudcurve::reconstruct::{reconstruct, ReconstructParams};
 //!
 //! // A seeded thick spiral with its true centre curve.
-//! let cloud = curve2(Shape2::Spiral, &GenerateParams { points: 2000, seed: 1, ..Default::default() })?;
-//! // Every parameter automatic; every value used is in `rec.params`.
+//! let cloud = curve2(Shape2::Spiral, &GenerateParams::new().with_points(2000).with_seed(1))?;
+//! // Every parameter automatic; every value used is in `rec.cloud.params` and `rec.curve.params`.
 //! let rec = reconstruct(&cloud.points, &ReconstructParams::default())?;
-//! assert!(!rec.closed);
-//! assert_eq!(rec.samples.len(), 1000);
+//! assert!(!rec.curve.closed);
+//! assert_eq!(rec.curve.samples.len(), 1000);
 //! let r = cloud.mean_half_thickness;
-//! let err = compare_polylines(&rec.samples, rec.closed, &cloud.centre, cloud.closed, r);
+//! let err = compare_polylines(&rec.curve.samples, rec.curve.closed, &cloud.centre, cloud.closed, r);
 //! assert!(err.hausdorff < r && err.mean_distance < 0.3 * r);
 //!
 //! // The fitted B-spline itself: evaluate it anywhere on its domain.
-//! let curve = rec.curve();
+//! let curve = rec.bspline();
 //! let (u0, u1) = curve.domain();
 //! let mid = curve.evaluate(0.5 * (u0 + u1));
 //! let (_, _, distance) = curve.project(&mid);
 //! assert!(distance < 1e-6, "a point of the curve lies on the curve");
-//! let start = curve.evaluate(u0); // the first of `rec.samples`
-//! assert!((start[0] - rec.samples[0][0]).hypot(start[1] - rec.samples[0][1]) < 1e-9);
+//! let start = curve.evaluate(u0); // the first of `rec.curve.samples`
+//! let first = rec.curve.samples[0];
+//! assert!((start[0] - first[0]).hypot(start[1] - first[1]) < 1e-9);
+//!
+//! // Every index names an input point: the ordered points are thin points of those.
+//! assert_eq!(rec.curve.ordering.indices.len(), rec.curve.ordering.points.len());
 //! # Ok::<(), cloudcurve::Error>(())
 //! ```
 //!

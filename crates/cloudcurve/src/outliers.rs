@@ -55,6 +55,7 @@ pub const NEAREST_FACTOR: Real = 2.0;
 
 /// Parameters of [`reject_outliers`].
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct OutlierParams {
     /// Whether to reject at all (default `true`).
     pub enabled: bool,
@@ -80,6 +81,26 @@ impl Default for OutlierParams {
 }
 
 impl OutlierParams {
+    /// Sets [`OutlierParams::enabled`].
+    pub fn with_enabled(mut self, enabled: bool) -> Self {
+        self.enabled = enabled;
+        self
+    }
+    /// Sets [`OutlierParams::k`].
+    pub fn with_k(mut self, k: usize) -> Self {
+        self.k = k;
+        self
+    }
+    /// Sets [`OutlierParams::factor`].
+    pub fn with_factor(mut self, factor: Real) -> Self {
+        self.factor = factor;
+        self
+    }
+    /// Sets [`OutlierParams::local_factor`].
+    pub fn with_local_factor(mut self, local_factor: Real) -> Self {
+        self.local_factor = local_factor;
+        self
+    }
     /// No rejection.
     pub fn disabled() -> Self {
         OutlierParams {

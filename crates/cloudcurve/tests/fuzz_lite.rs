@@ -559,20 +559,19 @@ fn random_params(rng: &mut Rng, seed: u64, d: f64) -> ReconstructParams {
         return params;
     }
     let t = ThinParams::default();
-    params.thin = ThinParams {
-        h0: random_length(rng, d),
-        eps_h: random_length(rng, d),
-        rho0: [t.rho0, rng.uniform(), 0.0, 1.0][rng.below(4)],
-        h_max: random_length(rng, d),
-        adaptive: rng.below(4) != 0,
-        neighbourhood: [Neighbourhood::Emst, Neighbourhood::Ball][rng.below(2)],
-        weight: [Weight::Cubic, Weight::Gaussian][rng.below(2)],
-        tolerance: random_length(rng, d),
-        max_passes: rng.below(5),
-        min_neighbours: [t.min_neighbours, rng.below(70)][rng.below(2)],
-        max_neighbours: [t.max_neighbours, rng.below(300)][rng.below(2)],
-        work_points: [t.work_points, rng.below(400)][rng.below(2)],
-    };
+    params.thin = ThinParams::default()
+        .with_h0(random_length(rng, d))
+        .with_eps_h(random_length(rng, d))
+        .with_rho0([t.rho0, rng.uniform(), 0.0, 1.0][rng.below(4)])
+        .with_h_max(random_length(rng, d))
+        .with_adaptive(rng.below(4) != 0)
+        .with_neighbourhood([Neighbourhood::Emst, Neighbourhood::Ball][rng.below(2)])
+        .with_weight([Weight::Cubic, Weight::Gaussian][rng.below(2)])
+        .with_tolerance(random_length(rng, d))
+        .with_max_passes(rng.below(5))
+        .with_min_neighbours([t.min_neighbours, rng.below(70)][rng.below(2)])
+        .with_max_neighbours([t.max_neighbours, rng.below(300)][rng.below(2)])
+        .with_work_points([t.work_points, rng.below(400)][rng.below(2)]);
     params.order_h = random_length(rng, d);
     params.fit_tolerance = random_length(rng, d);
     params.closed = [None, Some(false), Some(true)][rng.below(3)];

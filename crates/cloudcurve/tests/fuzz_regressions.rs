@@ -36,13 +36,13 @@ fn three_points_report_the_degree_of_the_fitted_segment() {
         [1.0027466239414055e-9, 1.0012497979981846e-9],
     ];
     let params = ReconstructParams::default()
-        .with_thin(ThinParams {
-            adaptive: false,
-            min_neighbours: 29,
-            max_neighbours: 7453,
-            work_points: 335,
-            ..ThinParams::default()
-        })
+        .with_thin(
+            ThinParams::default()
+                .with_adaptive(false)
+                .with_min_neighbours(29)
+                .with_max_neighbours(7453)
+                .with_work_points(335),
+        )
         .with_samples(50);
     let rec = within(60, move || reconstruct(&points, &params)).unwrap();
     assert_eq!(rec.bspline().degree(), 1);
@@ -61,13 +61,13 @@ fn tiny_h0_with_automatic_eps_h_ends() {
         [1.0440944881889765e-15, 9.448818897637307e-18],
     ];
     let params = ReconstructParams::default()
-        .with_thin(ThinParams {
-            h0: Some(2.0818824673712792e-178),
-            weight: Weight::Gaussian,
-            max_passes: 4,
-            min_neighbours: 255,
-            ..ThinParams::default()
-        })
+        .with_thin(
+            ThinParams::default()
+                .with_h0(Some(2.0818824673712792e-178))
+                .with_weight(Weight::Gaussian)
+                .with_max_passes(4)
+                .with_min_neighbours(255),
+        )
         .with_samples(50);
     let (r, params) = within(60, move || (reconstruct(&points, &params), params));
     match r {
@@ -91,13 +91,13 @@ fn eps_h_too_small_for_the_radius_range_is_refused() {
         [1.0000400355138717e-8, 1.0000099987648603e-8],
     ];
     let params = ReconstructParams::default()
-        .with_thin(ThinParams {
-            h0: Some(1.432376959406487e-13),
-            eps_h: Some(1.1739220246463235e-308),
-            neighbourhood: Neighbourhood::Ball,
-            max_passes: 4,
-            ..ThinParams::default()
-        })
+        .with_thin(
+            ThinParams::default()
+                .with_h0(Some(1.432376959406487e-13))
+                .with_eps_h(Some(1.1739220246463235e-308))
+                .with_neighbourhood(Neighbourhood::Ball)
+                .with_max_passes(4),
+        )
         .with_samples(50);
     let e = within(60, move || reconstruct(&points, &params)).unwrap_err();
     let Error::InvalidParameter { name, .. } = &e else {
@@ -125,16 +125,16 @@ fn fit_points_stay_near_a_three_point_cloud() {
         [-4.617501503178321e-16, 6.847260284615843e-17],
     ];
     let params = ReconstructParams::default()
-        .with_thin(ThinParams {
-            adaptive: false,
-            neighbourhood: Neighbourhood::Ball,
-            weight: Weight::Gaussian,
-            max_passes: 4,
-            min_neighbours: 61,
-            max_neighbours: 65535,
-            work_points: 335,
-            ..ThinParams::default()
-        })
+        .with_thin(
+            ThinParams::default()
+                .with_adaptive(false)
+                .with_neighbourhood(Neighbourhood::Ball)
+                .with_weight(Weight::Gaussian)
+                .with_max_passes(4)
+                .with_min_neighbours(61)
+                .with_max_neighbours(65535)
+                .with_work_points(335),
+        )
         .with_samples(50);
     let rec = within(60, move || reconstruct(&points, &params)).unwrap();
     // The cloud's box, grown by its diagonal on every side (the fuzz targets' bound).

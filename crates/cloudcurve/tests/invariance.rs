@@ -10,12 +10,10 @@ use cloudcurve::Point;
 fn cloud(shape: Shape2) -> (Vec<Point<2>>, f64) {
     let s = curve2(
         shape,
-        &GenerateParams {
-            points: 2000,
-            seed: 3,
-            thickness: Thickness::Varying { ratio: 3.0 },
-            ..GenerateParams::default()
-        },
+        &GenerateParams::default()
+            .with_points(2000)
+            .with_seed(3)
+            .with_thickness(Thickness::Varying { ratio: 3.0 }),
     )
     .unwrap();
     (s.points, s.mean_half_thickness)
@@ -129,12 +127,10 @@ mod three_d {
     fn cloud(shape: Shape3) -> (Vec<Point<3>>, f64) {
         let s = tube3(
             shape,
-            &GenerateParams {
-                points: 3000,
-                seed: 5,
-                thickness: Thickness::Varying { ratio: 3.0 },
-                ..GenerateParams::default()
-            },
+            &GenerateParams::default()
+                .with_points(3000)
+                .with_seed(5)
+                .with_thickness(Thickness::Varying { ratio: 3.0 }),
         )
         .unwrap();
         (s.points, s.mean_half_thickness)

@@ -45,12 +45,10 @@ fn check<const D: usize>(
 }
 
 fn params(n: usize, thickness: Thickness) -> GenerateParams {
-    GenerateParams {
-        points: n,
-        seed: 7,
-        thickness,
-        ..GenerateParams::default()
-    }
+    GenerateParams::default()
+        .with_points(n)
+        .with_seed(7)
+        .with_thickness(thickness)
 }
 
 /// A map of the plane into space.
@@ -213,11 +211,7 @@ fn constant_thickness_clouds_of_1000_points_with_2_percent_outliers_stay_within_
 #[test]
 fn without_the_outlier_step_2_percent_outliers_pull_the_curve_away() {
     // The step earns its place: on this cloud the curve without it strays beyond the bound.
-    let p = GenerateParams {
-        points: 10_000,
-        seed: 1,
-        ..GenerateParams::default()
-    };
+    let p = GenerateParams::default().with_points(10_000).with_seed(1);
     let mut syn = curve2(Shape2::Spiral, &p).unwrap();
     let r = syn.mean_half_thickness;
     let truth = supported_span(&syn.centre, syn.closed, &syn.points).to_vec();

@@ -17,6 +17,7 @@ const REPEAT_EPS: Real = 1e-12;
 
 /// Parameters of [`fit`]; build with [`FitParams::default`] and the `with_*` setters.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct FitParams {
     /// Degree `p ≥ 1` of the curve. Default 2, the paper's quadratic (§5). Lowered to
     /// `m − 1` when only `m ≤ p` distinct points are given (so two points give a line segment);

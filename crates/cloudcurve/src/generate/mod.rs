@@ -222,6 +222,7 @@ pub enum Thickness {
 /// Defaults: 2000 points, seed 0, constant thickness, the shape's default half-thickness,
 /// scale 1.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct GenerateParams {
     /// Number of points (≥ 1).
     pub points: usize,

@@ -35,7 +35,7 @@
 //! let s = pipe_surface(Shape3::Helix, 2000, 0.5, 0.02, true, 1).unwrap();
 //! let pipe = reconstruct_pipe(&s.points, s.normals.as_deref(), &PipeParams::default()).unwrap();
 //! assert!((pipe.radius.value - 0.5).abs() < 0.005);
-//! assert!(!pipe.spine.closed);
+//! assert!(!pipe.spine.curve.closed);
 //! ```
 
 pub mod frames;
