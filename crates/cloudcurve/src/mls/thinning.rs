@@ -1,10 +1,10 @@
 //! Iterated MLS thinning of a whole cloud (paper §3, Fig. 9; DESIGN §1.5).
 
 use super::adaptive_radius::{
-    ball_radius_from_sorted, collect_adaptive, RadiusSearch, MAX_RADIUS_STEPS,
+    ball_radius_from_sorted, collect_adaptive, RadiusOutcome, RadiusSearch, MAX_RADIUS_STEPS,
 };
 use super::collect::{Collector, Connectivity, Neighbourhood};
-use super::regression::mls_step;
+use super::regression::{mls_step, Step};
 use super::weights::Weight;
 use crate::emst::Emst;
 use crate::error::{Error, Result};
@@ -419,7 +419,6 @@ pub fn thin_with<const D: usize>(
     params: &ThinParams,
     progress: &dyn crate::progress::Progress,
 ) -> Result<Thinning<D>> {
-    use crate::progress::PROGRESS_CHUNK;
     params.validate()?;
     let n = points.len();
     if n < 2 {
@@ -429,137 +428,22 @@ pub fn thin_with<const D: usize>(
             got: n,
         });
     }
-    let bbox = Aabb::of(points).expect("non-empty");
-    let diagonal = bbox.diagonal();
-    let index = NeighbourIndex::new(points)?;
-    let spacing = median_kth_neighbour_distance(&index, points, 1, 20_000);
-    drop(index);
-    // The working subset: every point when the cloud is small, else an order-independent
-    // subsample of about `work_points` that carries the EMST and the neighbourhoods.
-    let work = working_subset(points, params.work_points);
-    let full = work.is_all();
-    let work_of: Vec<u32> = if full {
-        Vec::new()
-    } else {
-        let mut w = vec![u32::MAX; n];
-        for (k, i) in work.iter().enumerate() {
-            w[i] = k as u32;
-        }
-        w
+    let setup = Setup::new(points, params)?;
+    let mut state = PassState {
+        current: points.to_vec(),
+        tangents: vec![[0.0; D]; n],
+        radii: vec![setup.resolved.h0; n],
     };
-    let h_max = params.h_max.unwrap_or(0.2 * diagonal);
-    let h0 = match params.h0 {
-        Some(h) => h,
-        None => {
-            let wpts: Vec<Point<D>> = work.gather(points);
-            let windex = NeighbourIndex::new(&wpts)?;
-            pilot_h0(&wpts, &windex, params, h_max, diagonal)
-        }
-    };
-    let h_max = h_max.max(2.0 * h0);
-    let eps_h = resolve_eps_h(params.eps_h, h0, h_max)?;
-    let mut resolved = ResolvedThinParams {
-        h0,
-        eps_h,
-        rho0: params.rho0,
-        h_max: h_max.max(h0),
-        adaptive: params.adaptive,
-        neighbourhood: params.neighbourhood,
-        weight: params.weight,
-        tolerance: params.tolerance.unwrap_or(0.0),
-        max_passes: params.max_passes,
-        min_neighbours: params.min_neighbours,
-        max_neighbours: params.max_neighbours,
-        work_points: work.len(),
-    };
-    let search = RadiusSearch {
-        h0,
-        eps_h,
-        rho0: params.rho0,
-        h_max: resolved.h_max,
-        min_neighbours: params.min_neighbours,
-        max_neighbours: params.max_neighbours,
-        adaptive: params.adaptive,
-    };
-
-    let mut current = points.to_vec();
+    let mut resolved = setup.resolved;
     let mut passes = Vec::new();
-    let mut tangents = vec![[0.0; D]; n];
-    let mut radii = vec![h0; n];
     let mut half_thickness = 0.0;
-    let pool = ScratchPool::new(work.len());
+    let pool = ScratchPool::new(setup.work.len());
     for pass in 1..=params.max_passes {
         progress.start(
             &format!("thinning pass {pass}/{}", params.max_passes),
             n as u64,
         );
-        // One EMST (or kd-tree) of the working points per pass; every point of the cloud is
-        // then moved against it, all from the positions of the previous pass.
-        let wpos: Vec<Point<D>> = if full {
-            current.clone()
-        } else {
-            work.gather(&current)
-        };
-        let seeds = if full {
-            None
-        } else {
-            Some(NeighbourIndex::new(&wpos)?)
-        };
-        let emst;
-        let kd;
-        let connectivity = match params.neighbourhood {
-            Neighbourhood::Emst => {
-                emst = Emst::new(&wpos);
-                Connectivity::Emst(&emst)
-            }
-            Neighbourhood::Ball => {
-                kd = NeighbourIndex::new(&wpos)?;
-                Connectivity::Ball(&kd)
-            }
-        };
-        let cur = &current;
-        let wp = &wpos;
-        let start_radii = &radii;
-        let work = &work;
-        // Full MLS for the working points (all points of a small cloud).
-        let work_steps: Vec<_> = (0..wp.len())
-            .into_par_iter()
-            .map(|k| {
-                let i = work.parent(k);
-                if full && k % PROGRESS_CHUNK == PROGRESS_CHUNK - 1 {
-                    progress.advance(PROGRESS_CHUNK as u64);
-                }
-                pool.with(|c| {
-                    let out =
-                        collect_adaptive(c, wp, &connectivity, k, &wp[k], &search, start_radii[i]);
-                    let step = mls_step(wp, &wp[k], &c.members, out.h, params.weight);
-                    (step, out, c.members.len())
-                })
-            })
-            .collect();
-        // Every other point moves onto the local curve of its nearest working point: its
-        // neighbourhood would be that point's, shifted by less than the working spacing.
-        let steps: Vec<_> = match &seeds {
-            None => work_steps,
-            Some(index) => (0..n)
-                .into_par_iter()
-                .map(|i| {
-                    if i % PROGRESS_CHUNK == PROGRESS_CHUNK - 1 {
-                        progress.advance(PROGRESS_CHUNK as u64);
-                    }
-                    let k = match work_of[i] {
-                        u32::MAX => index.nearest_one(&cur[i]).map_or(0, |x| x.0),
-                        k => k as usize,
-                    };
-                    let (step, out, count) = work_steps[k];
-                    let step = step.map(|mut st| {
-                        st.moved = st.model.project(&cur[i]);
-                        st
-                    });
-                    (step, out, count)
-                })
-                .collect(),
-        };
+        let steps = pass_steps(&setup, &state, params, &pool, progress)?;
         progress.finish();
         let errors: Vec<Real> = steps
             .iter()
@@ -572,22 +456,219 @@ pub fn thin_with<const D: usize>(
                 resolved.tolerance = 0.1 * median_error;
             }
         }
-        let tol = resolved.tolerance;
+        let report = state.apply(pass, &steps, &errors, median_error, resolved.tolerance);
+        passes.push(report);
+        if report.moved == 0 {
+            break;
+        }
+    }
+    Ok(Thinning {
+        points: state.current,
+        tangents: state.tangents,
+        radii: state.radii,
+        passes,
+        params: resolved,
+        spacing: setup.spacing,
+        half_thickness,
+        work: setup.work,
+    })
+}
+
+/// What every pass shares: the working subset, the resolved parameters and the radius search
+/// (the automatic `H₀` from the pilot run, `h_max`, `ε_h`), and the input's spacing.
+struct Setup {
+    /// The working subset: every point when the cloud is small, else an order-independent
+    /// subsample of about `work_points` that carries the EMST and the neighbourhoods.
+    work: Subset,
+    /// For each point, its index in the working subset (`u32::MAX` for the others); empty
+    /// when every point works.
+    work_of: Vec<u32>,
+    resolved: ResolvedThinParams,
+    search: RadiusSearch,
+    spacing: Real,
+}
+
+impl Setup {
+    fn new<const D: usize>(points: &[Point<D>], params: &ThinParams) -> Result<Setup> {
+        let n = points.len();
+        let bbox = Aabb::of(points).expect("non-empty");
+        let diagonal = bbox.diagonal();
+        let index = NeighbourIndex::new(points)?;
+        let spacing = median_kth_neighbour_distance(&index, points, 1, 20_000);
+        drop(index);
+        let work = working_subset(points, params.work_points);
+        let work_of: Vec<u32> = if work.is_all() {
+            Vec::new()
+        } else {
+            let mut w = vec![u32::MAX; n];
+            for (k, i) in work.iter().enumerate() {
+                w[i] = k as u32;
+            }
+            w
+        };
+        let h_max = params.h_max.unwrap_or(0.2 * diagonal);
+        let h0 = match params.h0 {
+            Some(h) => h,
+            None => {
+                let wpts: Vec<Point<D>> = work.gather(points);
+                let windex = NeighbourIndex::new(&wpts)?;
+                pilot_h0(&wpts, &windex, params, h_max, diagonal)
+            }
+        };
+        let h_max = h_max.max(2.0 * h0);
+        let eps_h = resolve_eps_h(params.eps_h, h0, h_max)?;
+        let resolved = ResolvedThinParams {
+            h0,
+            eps_h,
+            rho0: params.rho0,
+            h_max: h_max.max(h0),
+            adaptive: params.adaptive,
+            neighbourhood: params.neighbourhood,
+            weight: params.weight,
+            tolerance: params.tolerance.unwrap_or(0.0),
+            max_passes: params.max_passes,
+            min_neighbours: params.min_neighbours,
+            max_neighbours: params.max_neighbours,
+            work_points: work.len(),
+        };
+        let search = RadiusSearch {
+            h0,
+            eps_h,
+            rho0: params.rho0,
+            h_max: resolved.h_max,
+            min_neighbours: params.min_neighbours,
+            max_neighbours: params.max_neighbours,
+            adaptive: params.adaptive,
+        };
+        Ok(Setup {
+            work,
+            work_of,
+            resolved,
+            search,
+            spacing,
+        })
+    }
+}
+
+/// The cloud between passes: positions, and the last pass's tangents and radii.
+struct PassState<const D: usize> {
+    current: Vec<Point<D>>,
+    tangents: Vec<Point<D>>,
+    radii: Vec<Real>,
+}
+
+/// One point's outcome of a pass: its MLS step (none when the neighbourhood was too small),
+/// the radius search's outcome, and the neighbourhood size.
+type PointStep<const D: usize> = (Option<Step<D>>, RadiusOutcome, usize);
+
+/// One pass's MLS steps for every point, all from the positions of the previous pass
+/// (Jacobi): the working points by Algorithm 2 over neighbourhoods collected by Algorithm 1
+/// on one EMST (or kd-tree) of the working points; every other point projected onto the local
+/// quadratic of its nearest working point.
+fn pass_steps<const D: usize>(
+    setup: &Setup,
+    state: &PassState<D>,
+    params: &ThinParams,
+    pool: &ScratchPool,
+    progress: &dyn crate::progress::Progress,
+) -> Result<Vec<PointStep<D>>> {
+    use crate::progress::PROGRESS_CHUNK;
+    let work = &setup.work;
+    let full = work.is_all();
+    let n = state.current.len();
+    let wpos: Vec<Point<D>> = if full {
+        state.current.clone()
+    } else {
+        work.gather(&state.current)
+    };
+    let seeds = if full {
+        None
+    } else {
+        Some(NeighbourIndex::new(&wpos)?)
+    };
+    let emst;
+    let kd;
+    let connectivity = match params.neighbourhood {
+        Neighbourhood::Emst => {
+            emst = Emst::new(&wpos);
+            Connectivity::Emst(&emst)
+        }
+        Neighbourhood::Ball => {
+            kd = NeighbourIndex::new(&wpos)?;
+            Connectivity::Ball(&kd)
+        }
+    };
+    let cur = &state.current;
+    let wp = &wpos;
+    let start_radii = &state.radii;
+    let search = &setup.search;
+    // Full MLS for the working points (all points of a small cloud).
+    let work_steps: Vec<PointStep<D>> = (0..wp.len())
+        .into_par_iter()
+        .map(|k| {
+            let i = work.parent(k);
+            if full && k % PROGRESS_CHUNK == PROGRESS_CHUNK - 1 {
+                progress.advance(PROGRESS_CHUNK as u64);
+            }
+            pool.with(|c| {
+                let out = collect_adaptive(c, wp, &connectivity, k, &wp[k], search, start_radii[i]);
+                let step = mls_step(wp, &wp[k], &c.members, out.h, params.weight);
+                (step, out, c.members.len())
+            })
+        })
+        .collect();
+    // Every other point moves onto the local curve of its nearest working point: its
+    // neighbourhood would be that point's, shifted by less than the working spacing.
+    Ok(match &seeds {
+        None => work_steps,
+        Some(index) => (0..n)
+            .into_par_iter()
+            .map(|i| {
+                if i % PROGRESS_CHUNK == PROGRESS_CHUNK - 1 {
+                    progress.advance(PROGRESS_CHUNK as u64);
+                }
+                let k = match setup.work_of[i] {
+                    u32::MAX => index.nearest_one(&cur[i]).map_or(0, |x| x.0),
+                    k => k as usize,
+                };
+                let (step, out, count) = work_steps[k];
+                let step = step.map(|mut st| {
+                    st.moved = st.model.project(&cur[i]);
+                    st
+                });
+                (step, out, count)
+            })
+            .collect(),
+    })
+}
+
+impl<const D: usize> PassState<D> {
+    /// Moves the points whose `ε*` exceeds `tol`, records every point's radius and tangent,
+    /// and reports the pass.
+    fn apply(
+        &mut self,
+        pass: usize,
+        steps: &[PointStep<D>],
+        errors: &[Real],
+        median_error: Real,
+        tol: Real,
+    ) -> PassReport {
         let mut moved = 0;
         let mut capped = 0;
-        let mut next = current.clone();
+        let mut next = self.current.clone();
         for (i, (step, out, _)) in steps.iter().enumerate() {
             capped += out.capped as usize;
-            radii[i] = out.h;
+            self.radii[i] = out.h;
             if let Some(st) = step {
-                tangents[i] = st.tangent;
+                self.tangents[i] = st.tangent;
                 if st.error > tol {
                     next[i] = st.moved;
                     moved += 1;
                 }
             }
         }
-        passes.push(PassReport {
+        self.current = next;
+        PassReport {
             pass,
             moved,
             median_error,
@@ -598,20 +679,6 @@ pub fn thin_with<const D: usize>(
                 &steps.iter().map(|s| s.2 as Real).collect::<Vec<_>>(),
                 0.0,
             ) as usize,
-        });
-        current = next;
-        if moved == 0 {
-            break;
         }
     }
-    Ok(Thinning {
-        points: current,
-        tangents,
-        radii,
-        passes,
-        params: resolved,
-        spacing,
-        half_thickness,
-        work,
-    })
 }
