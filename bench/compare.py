@@ -28,7 +28,7 @@ Tools:
                across the band times the number of points).
 The baselines are timed from the points in memory (np.loadtxt excluded), which favours them.
 
-Metric (DESIGN §4, implemented here so every tool is judged alike): both polylines are
+Metric (docs/METHOD.md §5.2, implemented here so every tool is judged alike): both polylines are
 densified to a spacing of at most r/20; distances are nearest-neighbour distances to the other
 densified polyline (cKDTree). Hausdorff = max of the two one-sided maxima; mean = mean of the
 two one-sided means (dense even spacing = arc-length weighting); coverage = share of the dense

@@ -192,7 +192,7 @@ impl PyPipe {
         PyTuple::new(py, [points_array(py, &mesh.vertices)?, faces.into_any()])
     }
 
-    /// The ``cloudcurve-result`` document of a pipe (DESIGN §3), byte for byte what
+    /// The ``cloudcurve-result`` document of a pipe (docs/METHOD.md §4.4), byte for byte what
     /// ``cloudcurve pipe`` writes: the spine pipeline's fields with ``curve`` and
     /// ``samples`` under ``"spine"``, plus ``"kind": "pipe"``, ``"radius"`` and
     /// ``"surface_error"``.

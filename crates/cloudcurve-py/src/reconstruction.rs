@@ -211,7 +211,7 @@ impl PyReconstruction {
         })
     }
 
-    /// The ``cloudcurve-result`` JSON document (DESIGN §3), byte for byte what
+    /// The ``cloudcurve-result`` JSON document (docs/METHOD.md §4.2), byte for byte what
     /// ``cloudcurve reconstruct`` writes for the same points and parameters (pretty-printed,
     /// with a trailing newline).
     ///

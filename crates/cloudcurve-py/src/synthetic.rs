@@ -74,7 +74,7 @@ impl PySynthetic {
     }
 
     /// Mean half-thickness over arc length (the tube radius in 3D, the pipe radius for a
-    /// pipe surface): the scale accuracy is judged by (DESIGN §4).
+    /// pipe surface): the scale accuracy is judged by (docs/METHOD.md §5.1).
     #[getter]
     fn mean_half_thickness(&self) -> f64 {
         with_synthetic!(&self.s, s => s.mean_half_thickness)

@@ -82,7 +82,7 @@ impl<const D: usize> NeighbourIndex<D> {
 }
 
 /// Median over (a deterministic subsample of at most `max_queries`) points of the distance to
-/// their `k`-th nearest *other* point. Used for the automatic defaults (DESIGN §2).
+/// their `k`-th nearest *other* point. Used for the automatic defaults (docs/METHOD.md §3.1).
 pub fn median_kth_neighbour_distance<const D: usize>(
     index: &NeighbourIndex<D>,
     points: &[Point<D>],

@@ -10,7 +10,7 @@ use crate::point::{add, dot, sub, validate_finite, Aabb, Point, Real};
 use serde::Serialize;
 use std::time::Instant;
 
-/// Parameters of [`reconstruct`]; every `None` is chosen from the cloud (DESIGN §2) and the
+/// Parameters of [`reconstruct`]; every `None` is chosen from the cloud (docs/METHOD.md §3.2) and the
 /// chosen value is reported in [`Reconstruction::params`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct ReconstructParams {

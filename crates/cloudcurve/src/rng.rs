@@ -2,7 +2,7 @@
 //!
 //! Written here rather than taken from `rand` so that the same seed gives the same clouds and
 //! the same ordering start in every release: results must be byte-identical for the same input
-//! and seed (DESIGN §2), and `rand`'s generators and distributions have changed their streams
+//! and seed (docs/METHOD.md §3.3), and `rand`'s generators and distributions have changed their streams
 //! between major versions.
 
 use crate::point::Real;

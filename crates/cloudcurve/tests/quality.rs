@@ -1,5 +1,5 @@
 //! Quality of reconstructed curves against the known centre curves of generated clouds
-//! (DESIGN §4). The figures per family are printed with `--nocapture` and kept in QUALITY.md
+//! (docs/METHOD.md §5). The figures per family are printed with `--nocapture` and kept in QUALITY.md
 //! (`cargo run --release -p cloudcurve --example quality_table` prints the same table).
 //!
 //! The truth of an open curve is clipped to the stretch the cloud samples

@@ -1,5 +1,5 @@
 //! Seeded synthetic clouds with a known centre curve, for tests, benchmarks and the metrics of
-//! DESIGN §4.
+//! docs/METHOD.md §5.
 //!
 //! The sampling follows the paper's experiments (Lee 2000, §5, last paragraph):
 //!

@@ -245,7 +245,7 @@ fn same_params_give_identical_output_and_seeds_differ() {
 
 #[test]
 fn output_is_pinned_for_a_fixed_seed() {
-    // Guards the "same seed, same bytes forever" contract (DESIGN §2): any change to the
+    // Guards the "same seed, same bytes forever" contract (docs/METHOD.md §3.3): any change to the
     // sampling order or arithmetic shows up here. Update only on purpose. (The trigonometric
     // functions come from the platform libm, so another platform may differ in the last bit.)
     let s = curve2(

@@ -1,6 +1,6 @@
 //! Reading point clouds and writing results (cargo feature `io`, on by default).
 //!
-//! # Input (DESIGN §3)
+//! # Input (docs/METHOD.md §4.1)
 //! - text: `.xyz`, `.txt`, `.csv`, `.asc`, `.pts` — 2, 3 or 6 numeric columns
 //!   (`x y`, `x y z`, `x y z nx ny nz`), separated by whitespace, `,` or `;`, with `#`
 //!   comments and one optional header line (rules in [`read_points_from`]);

@@ -1,4 +1,4 @@
-//! The `cloudcurve-result` JSON document (DESIGN §3).
+//! The `cloudcurve-result` JSON document (docs/METHOD.md §4.2).
 
 use crate::point::{Point, Real};
 use crate::reconstruct::Reconstruction;

@@ -1,6 +1,6 @@
 //! The text reader: `.xyz`, `.txt`, `.csv`, `.asc`, `.pts`.
 //!
-//! Rules (DESIGN §3):
+//! Rules (docs/METHOD.md §4.1):
 //! - 2, 3 or 6 numeric columns per row (6 = `x y z nx ny nz`), the same count on every row;
 //! - fields are separated by runs of whitespace, or by one `,` or `;` with optional
 //!   whitespace around it; a separator at the end of a row is allowed, two in a row (an

@@ -139,7 +139,7 @@ impl Segments {
     }
 }
 
-/// Number of places where a planar polyline meets itself (DESIGN §4: the fitted curve should be
+/// Number of places where a planar polyline meets itself (docs/METHOD.md §5.2: the fitted curve should be
 /// simple, paper abstract and §5).
 ///
 /// Counted, once each: every proper crossing of two non-adjacent segments; every other contact

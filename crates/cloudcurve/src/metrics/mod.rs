@@ -1,4 +1,4 @@
-//! How a fitted curve is judged against a known centre curve (DESIGN §4).
+//! How a fitted curve is judged against a known centre curve (docs/METHOD.md §5).
 //!
 //! Both curves are polylines (the fit densely sampled, the truth from
 //! [`crate::generate`]). Every distance is measured from a *vertex* of one polyline to the
@@ -6,7 +6,7 @@
 //! [`PolylineIndex`]); nothing is densified. With ≥ 1000 fit samples and ≥ 4000 truth
 //! vertices the vertex-to-segment figures are within a sag (`κ h²/8`) of the continuous ones.
 //!
-//! DESIGN §4 divides the distances by the cloud's mean half-thickness and takes the coverage
+//! docs/METHOD.md §5.2 divides the distances by the cloud's mean half-thickness and takes the coverage
 //! tolerance to be one half-thickness; [`compare_polylines`] leaves that division to the
 //! caller, so that it can also be used with other units.
 
@@ -20,7 +20,7 @@ pub use intersections::self_intersections_2d;
 
 use crate::point::{dist, Point, Real};
 
-/// The figures of one fit-versus-truth comparison (DESIGN §4). Divide the distances by the
+/// The figures of one fit-versus-truth comparison (docs/METHOD.md §5.2). Divide the distances by the
 /// cloud's mean half-thickness to compare across shapes.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Comparison {
@@ -87,7 +87,7 @@ fn weighted_mean(values: &[Real], weights: &[Real]) -> Real {
     values.iter().zip(weights).map(|(v, w)| v * w).sum::<Real>() / total
 }
 
-/// Compares a fitted polyline with the true one (DESIGN §4).
+/// Compares a fitted polyline with the true one (docs/METHOD.md §5.2).
 ///
 /// # Algorithm
 /// Distances from the fit's vertices to the truth's segments and from the truth's vertices to

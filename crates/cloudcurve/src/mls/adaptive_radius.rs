@@ -39,7 +39,7 @@ pub struct RadiusOutcome {
 }
 
 /// Correlation of a 2D-like point set after rotating its principal axis to 45°:
-/// `ρ = (λ₁ − λ₂)/(λ₁ + λ₂)` for the two largest covariance eigenvalues (DESIGN §1.4). In
+/// `ρ = (λ₁ − λ₂)/(λ₁ + λ₂)` for the two largest covariance eigenvalues (docs/METHOD.md §2.4). In
 /// `D ≥ 3` this is the correlation of the set projected onto its regression plane (§4 step 4).
 pub fn correlation_from_eigenvalues(l1: Real, l2: Real) -> Real {
     let s = l1 + l2;
@@ -142,7 +142,7 @@ fn top_two_eigenvalues<const D: usize>(cov: &[[Real; D]; D]) -> (Real, Real) {
 /// Paper §3, Algorithm 2 (the correlation `ρ` computed from the neighbourhood's principal
 /// moments, [`correlation_from_eigenvalues`]), over neighbourhoods collected by Algorithm 1.
 /// Departure: the printed loop says `until ρ < ρ₀`; the text ("expand the region until the region has a
-/// certain large ρ") and Fig. 7 say the opposite, which is what is implemented (DESIGN §1.4).
+/// certain large ρ") and Fig. 7 say the opposite, which is what is implemented (docs/METHOD.md §1.2).
 /// The search also stops at `h_max` or once `max_neighbours` points are collected, so every
 /// point terminates; such points are reported as `capped`. The collection is incremental, so
 /// the whole search costs one walk over the final neighbourhood plus `O(D²)` per step.

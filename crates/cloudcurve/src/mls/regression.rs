@@ -56,7 +56,7 @@ impl<const D: usize> LocalModel<D> {
 /// 1. Weights `w_j = weight(‖P_j − P*‖, H)` (eqs. 2/5, `r` read as a distance).
 /// 2. Weighted principal axes of the neighbourhood. The paper regresses `y = ax + b` (2D) and
 ///    `z = Ax + By + C` (3D), which fail for vertical pieces and depend on the frame; we use
-///    the weighted *orthogonal* fit instead (DESIGN §1.3, §1.6): the largest axis is the line
+///    the weighted *orthogonal* fit instead (docs/METHOD.md §1.3): the largest axis is the line
 ///    `L*`; in `D ≥ 3` the two largest span the regression plane `K` and the points are
 ///    projected onto it (for `D > 3` this is the paper's repeated projection in one step).
 /// 3. In the frame with origin `P*`, `x̂` along `L*`, `ŷ` across it within the plane, fit

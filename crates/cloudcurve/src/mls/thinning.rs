@@ -1,4 +1,4 @@
-//! Iterated MLS thinning of a whole cloud (paper §3, Fig. 9; DESIGN §1.5).
+//! Iterated MLS thinning of a whole cloud (paper §3, Fig. 9; docs/METHOD.md §2.6).
 
 use super::adaptive_radius::{
     ball_radius_from_sorted, collect_adaptive, RadiusSearch, MAX_RADIUS_STEPS,
@@ -16,7 +16,7 @@ use rayon::prelude::*;
 use serde::Serialize;
 use std::sync::Mutex;
 
-/// Parameters of the thinning; `None` fields are chosen from the cloud (DESIGN §2).
+/// Parameters of the thinning; `None` fields are chosen from the cloud (docs/METHOD.md §3.2).
 #[derive(Debug, Clone, PartialEq)]
 pub struct ThinParams {
     /// Initial radius `H₀`. Default: 0.4 × the median radius a pilot run of Algorithm 2 with

@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 ///
 /// The paper prints `r = ‖Pᵢ − P*‖²` under both equations; that contradicts its own sentence
 /// ("outside the open circle of radius H") and is read as the *distance* `r = ‖Pᵢ − P*‖`
-/// (DESIGN §1.2).
+/// (docs/METHOD.md §1.1).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "kebab-case")]
 pub enum Weight {

@@ -529,7 +529,7 @@ impl Pipe {
 
 #[cfg(feature = "io")]
 impl Pipe {
-    /// The result as a `cloudcurve-result` JSON object (DESIGN §3): the fields of
+    /// The result as a `cloudcurve-result` JSON object (docs/METHOD.md §4.4): the fields of
     /// [`crate::io::result_json::to_json`] for the spine, with `curve` and `samples` moved
     /// under `"spine"`, plus `"kind": "pipe"`, `"radius"`, `"surface_error"`,
     /// `parameters.pipe` and `diagnostics.pipe`. Deterministic, like the reconstruction
