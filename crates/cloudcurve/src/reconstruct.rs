@@ -11,7 +11,7 @@ use crate::subset::Subset;
 use serde::Serialize;
 use std::time::Instant;
 
-/// Parameters of [`reconstruct`]; every `None` is chosen from the cloud (DESIGN §2) and the
+/// Parameters of [`reconstruct`]; every `None` is chosen from the cloud (docs/METHOD.md §3.2) and the
 /// chosen value is reported in [`CloudResult::params`] and [`CurveResult::params`].
 ///
 /// Build it from [`ReconstructParams::default`] with the `with_*` setters (or by assigning
