@@ -64,7 +64,8 @@ impl OrderParams {
 pub struct Ordering<const D: usize> {
     /// The ordered points (a subset of the thin cloud).
     pub points: Vec<Point<D>>,
-    /// Index of each ordered point in the thin cloud (= in the input).
+    /// Index of each ordered point in the points given to [`order`]; the reconstruction maps
+    /// them to input indices ([`crate::reconstruct::order_curve`]).
     pub indices: Vec<u32>,
     /// The points the curve is fitted to: for each step of the walk, the centroids of the thin
     /// points it consumed, in bins of width `h/2` along the local line (local averages across
@@ -78,7 +79,7 @@ pub struct Ordering<const D: usize> {
     pub fit_noise: Real,
     /// Whether the walk came back to its start: a closed curve.
     pub closed: bool,
-    /// The start point of the walk.
+    /// The start point of the walk (an index like [`Ordering::indices`]).
     pub start: usize,
     /// Thin points never within `h` of the walk (other components, stragglers). For a thin
     /// cloud of more than [`crate::reconstruct::ORDER_POINTS`] points the walk runs on a

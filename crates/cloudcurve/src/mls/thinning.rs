@@ -129,7 +129,8 @@ pub struct PassReport {
 /// The thinned cloud and how it was made.
 #[derive(Debug, Clone)]
 pub struct Thinning<const D: usize> {
-    /// The thin cloud, one point per input point, in input order.
+    /// The thin cloud, one point per point given to [`thin`], in their order (in a
+    /// reconstruction: per kept input point, see [`crate::reconstruct::CloudResult::kept`]).
     pub points: Vec<Point<D>>,
     /// The local regression line direction of each point in the last pass.
     pub tangents: Vec<Point<D>>,
