@@ -106,6 +106,7 @@ pub mod point;
 pub mod progress;
 pub mod reconstruct;
 pub mod rng;
+mod setters;
 pub mod stats;
 pub mod subset;
 

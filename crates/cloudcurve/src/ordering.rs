@@ -27,27 +27,14 @@ pub struct OrderParams {
     pub max_turn_degrees: Real,
 }
 
+crate::setters::with_setters!(OrderParams {
+    with_h => h: Real,
+    with_seed => seed: u64,
+    with_start => start: Option<usize>,
+    with_max_turn_degrees => max_turn_degrees: Real,
+});
+
 impl OrderParams {
-    /// Sets [`OrderParams::h`].
-    pub fn with_h(mut self, h: Real) -> Self {
-        self.h = h;
-        self
-    }
-    /// Sets [`OrderParams::seed`].
-    pub fn with_seed(mut self, seed: u64) -> Self {
-        self.seed = seed;
-        self
-    }
-    /// Sets [`OrderParams::start`].
-    pub fn with_start(mut self, start: Option<usize>) -> Self {
-        self.start = start;
-        self
-    }
-    /// Sets [`OrderParams::max_turn_degrees`].
-    pub fn with_max_turn_degrees(mut self, max_turn_degrees: Real) -> Self {
-        self.max_turn_degrees = max_turn_degrees;
-        self
-    }
     /// Ordering with ball radius `h`, seed 0 and the default turn limit.
     pub fn new(h: Real) -> Self {
         OrderParams {

@@ -80,27 +80,14 @@ impl Default for OutlierParams {
     }
 }
 
+crate::setters::with_setters!(OutlierParams {
+    with_enabled => enabled: bool,
+    with_k => k: usize,
+    with_factor => factor: Real,
+    with_local_factor => local_factor: Real,
+});
+
 impl OutlierParams {
-    /// Sets [`OutlierParams::enabled`].
-    pub fn with_enabled(mut self, enabled: bool) -> Self {
-        self.enabled = enabled;
-        self
-    }
-    /// Sets [`OutlierParams::k`].
-    pub fn with_k(mut self, k: usize) -> Self {
-        self.k = k;
-        self
-    }
-    /// Sets [`OutlierParams::factor`].
-    pub fn with_factor(mut self, factor: Real) -> Self {
-        self.factor = factor;
-        self
-    }
-    /// Sets [`OutlierParams::local_factor`].
-    pub fn with_local_factor(mut self, local_factor: Real) -> Self {
-        self.local_factor = local_factor;
-        self
-    }
     /// No rejection.
     pub fn disabled() -> Self {
         OutlierParams {

@@ -61,58 +61,18 @@ impl Default for ReconstructParams {
     }
 }
 
-impl ReconstructParams {
-    /// Sets [`ReconstructParams::thin`].
-    pub fn with_thin(mut self, thin: ThinParams) -> Self {
-        self.thin = thin;
-        self
-    }
-    /// Sets [`ReconstructParams::order_h`].
-    pub fn with_order_h(mut self, h: Option<Real>) -> Self {
-        self.order_h = h;
-        self
-    }
-    /// Sets [`ReconstructParams::seed`].
-    pub fn with_seed(mut self, seed: u64) -> Self {
-        self.seed = seed;
-        self
-    }
-    /// Sets [`ReconstructParams::degree`].
-    pub fn with_degree(mut self, degree: usize) -> Self {
-        self.degree = degree;
-        self
-    }
-    /// Sets [`ReconstructParams::control_points`].
-    pub fn with_control_points(mut self, control_points: Option<usize>) -> Self {
-        self.control_points = control_points;
-        self
-    }
-    /// Sets [`ReconstructParams::fit_tolerance`].
-    pub fn with_fit_tolerance(mut self, tolerance: Option<Real>) -> Self {
-        self.fit_tolerance = tolerance;
-        self
-    }
-    /// Sets [`ReconstructParams::closed`].
-    pub fn with_closed(mut self, closed: Option<bool>) -> Self {
-        self.closed = closed;
-        self
-    }
-    /// Sets [`ReconstructParams::samples`].
-    pub fn with_samples(mut self, samples: usize) -> Self {
-        self.samples = samples;
-        self
-    }
-    /// Sets [`ReconstructParams::component`].
-    pub fn with_component(mut self, component: Option<usize>) -> Self {
-        self.component = component;
-        self
-    }
-    /// Sets [`ReconstructParams::outliers`].
-    pub fn with_outliers(mut self, outliers: OutlierParams) -> Self {
-        self.outliers = outliers;
-        self
-    }
-}
+crate::setters::with_setters!(ReconstructParams {
+    with_thin => thin: ThinParams,
+    with_order_h => order_h: Option<Real>,
+    with_seed => seed: u64,
+    with_degree => degree: usize,
+    with_control_points => control_points: Option<usize>,
+    with_fit_tolerance => fit_tolerance: Option<Real>,
+    with_closed => closed: Option<bool>,
+    with_samples => samples: usize,
+    with_component => component: Option<usize>,
+    with_outliers => outliers: OutlierParams,
+});
 
 /// The values the cloud-wide stages used (outlier step, thinning, ordering radius), automatic
 /// ones included.

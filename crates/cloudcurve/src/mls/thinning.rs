@@ -78,6 +78,21 @@ impl Default for ThinParams {
     }
 }
 
+crate::setters::with_setters!(ThinParams {
+    with_h0 => h0: Option<Real>,
+    with_eps_h => eps_h: Option<Real>,
+    with_rho0 => rho0: Real,
+    with_h_max => h_max: Option<Real>,
+    with_adaptive => adaptive: bool,
+    with_neighbourhood => neighbourhood: Neighbourhood,
+    with_weight => weight: Weight,
+    with_tolerance => tolerance: Option<Real>,
+    with_max_passes => max_passes: usize,
+    with_min_neighbours => min_neighbours: usize,
+    with_max_neighbours => max_neighbours: usize,
+    with_work_points => work_points: usize,
+});
+
 /// The values the thinning actually used, automatic ones included.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct ResolvedThinParams {
@@ -269,66 +284,6 @@ fn check_positive(name: &'static str, v: Option<Real>) -> Result<()> {
 }
 
 impl ThinParams {
-    /// Sets [`ThinParams::h0`].
-    pub fn with_h0(mut self, h0: Option<Real>) -> Self {
-        self.h0 = h0;
-        self
-    }
-    /// Sets [`ThinParams::eps_h`].
-    pub fn with_eps_h(mut self, eps_h: Option<Real>) -> Self {
-        self.eps_h = eps_h;
-        self
-    }
-    /// Sets [`ThinParams::rho0`].
-    pub fn with_rho0(mut self, rho0: Real) -> Self {
-        self.rho0 = rho0;
-        self
-    }
-    /// Sets [`ThinParams::h_max`].
-    pub fn with_h_max(mut self, h_max: Option<Real>) -> Self {
-        self.h_max = h_max;
-        self
-    }
-    /// Sets [`ThinParams::adaptive`].
-    pub fn with_adaptive(mut self, adaptive: bool) -> Self {
-        self.adaptive = adaptive;
-        self
-    }
-    /// Sets [`ThinParams::neighbourhood`].
-    pub fn with_neighbourhood(mut self, neighbourhood: Neighbourhood) -> Self {
-        self.neighbourhood = neighbourhood;
-        self
-    }
-    /// Sets [`ThinParams::weight`].
-    pub fn with_weight(mut self, weight: Weight) -> Self {
-        self.weight = weight;
-        self
-    }
-    /// Sets [`ThinParams::tolerance`].
-    pub fn with_tolerance(mut self, tolerance: Option<Real>) -> Self {
-        self.tolerance = tolerance;
-        self
-    }
-    /// Sets [`ThinParams::max_passes`].
-    pub fn with_max_passes(mut self, max_passes: usize) -> Self {
-        self.max_passes = max_passes;
-        self
-    }
-    /// Sets [`ThinParams::min_neighbours`].
-    pub fn with_min_neighbours(mut self, min_neighbours: usize) -> Self {
-        self.min_neighbours = min_neighbours;
-        self
-    }
-    /// Sets [`ThinParams::max_neighbours`].
-    pub fn with_max_neighbours(mut self, max_neighbours: usize) -> Self {
-        self.max_neighbours = max_neighbours;
-        self
-    }
-    /// Sets [`ThinParams::work_points`].
-    pub fn with_work_points(mut self, work_points: usize) -> Self {
-        self.work_points = work_points;
-        self
-    }
     /// Checks every given value.
     ///
     /// # Errors
