@@ -4,7 +4,7 @@ use crate::convert::{cloud3, json_to_py, points_array, reals_array};
 use crate::curve::Curve;
 use crate::errors::library_error;
 use crate::reconstruction::{AnyRec, PyReconstruction};
-use cloudcurve::pipe::{reconstruct_pipe, Pipe, PipeParams};
+use cloudcurve::pipe::{reconstruct_pipe, Pipe, PipeParams, DEFAULT_MESH_SEGMENTS};
 use numpy::{PyArray1, PyArrayMethods};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
@@ -169,14 +169,18 @@ impl PyPipe {
     /// Parameters
     /// ----------
     /// segments : int
-    ///     Vertices per cross-section (≥ 3), as ``cloudcurve pipe --segments``.
+    ///     Vertices per cross-section (≥ 3), as ``cloudcurve pipe --segments`` (default 32,
+    ///     the library's ``DEFAULT_MESH_SEGMENTS``).
     ///
     /// Returns
     /// -------
     /// (numpy.ndarray, numpy.ndarray)
     ///     ``(vertices, faces)``: float64 ``(V, 3)`` and int64 ``(F, 3)`` vertex indices,
     ///     counter-clockwise seen from outside.
-    #[pyo3(signature = (segments = 32))]
+    #[pyo3(
+        signature = (segments = DEFAULT_MESH_SEGMENTS),
+        text_signature = "(self, segments=32)"
+    )]
     fn mesh<'py>(&self, py: Python<'py>, segments: usize) -> PyResult<Bound<'py, PyTuple>> {
         let pipe = Arc::clone(&self.pipe);
         let mesh = py
@@ -222,6 +226,13 @@ impl PyPipe {
         )
     }
 }
+
+// `Pipe.mesh`'s text signature (what `inspect.signature` shows) and the type stub spell the
+// default out; this stops the build when the library's default moves away from them.
+const _: () = assert!(
+    DEFAULT_MESH_SEGMENTS == 32,
+    "update the text signature of Pipe.mesh and its stub in __init__.pyi"
+);
 
 /// Reconstructs a pipe surface from points on it, with or without normals (paper §6,
 /// Fig. 17): its radius, its spine curve and the distance of every point to the rebuilt pipe.
