@@ -40,8 +40,8 @@ macro_rules! with_curve {
 /// c.degree)`` is the same curve on the domain, open or closed.
 ///
 /// ``Curve(degree, knots, control_points, closed=False)`` builds one (checked: a bad knot
-/// vector or control polygon raises :class:`CloudcurveError`); reconstructions return theirs
-/// as ``Reconstruction.curve``.
+/// vector or control polygon raises :class:`InvalidParameterError`); reconstructions return
+/// theirs as ``Reconstruction.curve``.
 #[pyclass(frozen, module = "cloudcurve", name = "Curve")]
 pub struct Curve {
     pub(crate) curve: AnyCurve,
@@ -134,9 +134,9 @@ impl Curve {
     ///
     /// Raises
     /// ------
-    /// CloudcurveError
-    ///     When the representation is invalid (names ``degree``, ``knots`` or
-    ///     ``control-points``).
+    /// InvalidParameterError
+    ///     (a :class:`CloudcurveError`) when the representation is invalid (``parameter`` is
+    ///     ``degree``, ``knots`` or ``control-points``).
     #[new]
     #[pyo3(signature = (degree, knots, control_points, closed = false))]
     fn new(

@@ -2,10 +2,10 @@
 //! by the `cloudcurve` Python package (`python/cloudcurve/__init__.py`).
 //!
 //! Only glue lives here: NumPy arrays in and out, keyword arguments mapped to the library's
-//! parameters as the command line maps its flags, the library's errors raised as
-//! `cloudcurve.CloudcurveError` with the command line's message, and the GIL released while
-//! the library computes. Built with maturin (`pyproject.toml`); tested from Python
-//! (`tests/*.py`).
+//! parameters as the command line maps its flags, the library's errors raised as subclasses
+//! of `cloudcurve.CloudcurveError` with the command line's message (see [`errors`]), and the
+//! GIL released while the library computes. Built with maturin (`pyproject.toml`); tested
+//! from Python (`tests/*.py`).
 //!
 //! | Python | library |
 //! |---|---|

@@ -265,9 +265,10 @@ const _: () = assert!(
 ///     When ``points`` or ``normals`` is not an ``(N, 3)`` array of numbers, or their
 ///     lengths differ.
 /// CloudcurveError
-///     (a ``ValueError``) for bad points or parameters and for a surface that is not a pipe
-///     (``kind == "not_a_pipe"``, ``criterion`` names the failed test), with the message the
-///     command line prints.
+///     (a ``ValueError``) with the message the command line prints: a
+///     :class:`NotAPipeError` for a surface that is not a pipe (``criterion`` names the
+///     failed test, ``value``, ``bound`` and ``threshold`` say by how much), otherwise the
+///     subclass of :func:`reconstruct` for bad points or parameters.
 #[pyfunction]
 #[pyo3(
     signature = (points, normals = None, *, radius = None, seed = 0),

@@ -386,9 +386,14 @@ fn run<const D: usize>(
 /// ValueError
 ///     When ``points`` is not an ``(N, 2)`` or ``(N, 3)`` array of numbers.
 /// CloudcurveError
-///     (a ``ValueError``) for non-finite points, too few or coincident points, an
-///     out-of-range parameter, or a cloud that is not curve-like (noise, a filled region, a
-///     cloud in separate parts), with the message the command line prints.
+///     (a ``ValueError``) with the message the command line prints, as one of its
+///     subclasses: :class:`NonFiniteError`, :class:`TooFewPointsError` or
+///     :class:`DegenerateError` for bad points, :class:`InvalidParameterError` for an
+///     out-of-range parameter (``component`` beyond the cloud's parts included),
+///     :class:`NotCurveLikeError` for a cloud that is not one thick curve
+///     (:class:`NotElongatedError` for noise or a filled region, :class:`FallsApartError`
+///     for a cloud in separate parts, :class:`WalkIncompleteError` for one that branches or
+///     crosses itself, :class:`TooFewOrderedError`) and :class:`FitError` for a failed fit.
 #[pyfunction]
 #[pyo3(
     signature = (

@@ -1,7 +1,7 @@
 //! `cloudcurve.generate` and `cloudcurve.Synthetic`: seeded clouds with a known centre curve.
 
 use crate::convert::points_array;
-use crate::errors::{annotated, invalid, library_error};
+use crate::errors::{invalid, invalid_parameter, library_error};
 use cloudcurve::generate::{self as library, GenerateParams, Shape2, Shape3, Synthetic, Thickness};
 use pyo3::prelude::*;
 
@@ -139,9 +139,10 @@ impl PySynthetic {
 ///
 /// Raises
 /// ------
-/// CloudcurveError
-///     For an unknown shape or a parameter out of range (a thickness for which the band
-///     would overlap itself, say), with the message the command line prints.
+/// InvalidParameterError
+///     (a :class:`CloudcurveError`) for an unknown shape or a parameter out of range (a
+///     thickness for which the band would overlap itself, say), with the message the command
+///     line prints.
 #[pyfunction]
 #[pyo3(
     signature = (
@@ -202,14 +203,14 @@ pub fn generate(
             .map(AnySynthetic::D3)
     } else {
         // The command line's own message (crates/cloudcurve-cli/src/commands/generate.rs).
-        return Err(annotated(
+        let expected =
+            "expected one of sine, spiral, arc, ellipse (2D), helix, trefoil, spiral3 (3D) or pipe";
+        return Err(invalid_parameter(
             py,
-            format!(
-                "unknown shape {shape:?}: expected one of sine, spiral, arc, ellipse (2D), helix, trefoil, spiral3 (3D) or pipe"
-            ),
-            "invalid_parameter",
-            Some("shape"),
-            None,
+            format!("unknown shape {shape:?}: {expected}"),
+            "shape",
+            &format!("{shape:?}"),
+            expected,
         ));
     };
     Ok(PySynthetic {

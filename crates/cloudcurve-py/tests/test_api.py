@@ -4,11 +4,13 @@ import ast
 import importlib.metadata
 import inspect
 import pathlib
+import re
 
 import cloudcurve
 
 PACKAGE = pathlib.Path(cloudcurve.__file__).parent
-CLASSES = [cloudcurve.Curve, cloudcurve.Reconstruction, cloudcurve.Pipe, cloudcurve.Synthetic, cloudcurve.CloudcurveError]
+EXCEPTIONS = [getattr(cloudcurve, n) for n in cloudcurve.__all__ if n.endswith("Error")]
+CLASSES = [cloudcurve.Curve, cloudcurve.Reconstruction, cloudcurve.Pipe, cloudcurve.Synthetic, *EXCEPTIONS]
 FUNCTIONS = [cloudcurve.reconstruct, cloudcurve.pipe, cloudcurve.generate]
 
 
@@ -23,8 +25,8 @@ def test_everything_public_has_a_docstring():
     for cls in CLASSES:
         assert cls.__doc__, cls
         for name, member in public_members(cls).items():
-            if cls is cloudcurve.CloudcurveError:
-                continue  # its attributes are documented in the class docstring
+            if issubclass(cls, BaseException):
+                continue  # their attributes are documented in the class docstring
             assert getattr(member, "__doc__", None), f"{cls.__name__}.{name}"
     assert "§5" in cloudcurve.reconstruct.__doc__ and "§6" in cloudcurve.pipe.__doc__
 
@@ -44,6 +46,22 @@ def test_classes_live_in_the_package_and_are_immutable():
 def test_the_package_ships_type_stubs():
     assert (PACKAGE / "py.typed").is_file()
     assert (PACKAGE / "__init__.pyi").is_file()
+
+
+def documented_attributes(cls):
+    """The names in the ``Attributes`` section of an exception's docstring."""
+    head, sep, section = cls.__doc__.partition("Attributes\n----------\n")
+    assert sep, f"{cls.__name__} documents no attributes"
+    return set(re.findall(r"^(\w+) : ", section, re.M))
+
+
+def test_every_exception_is_documented_and_exported():
+    assert len(EXCEPTIONS) == 12 and cloudcurve.CloudcurveError in EXCEPTIONS
+    for cls in EXCEPTIONS:
+        assert issubclass(cls, cloudcurve.CloudcurveError), cls
+        assert cls.__name__ in cloudcurve.__doc__, cls  # the hierarchy in the package docstring
+        if cls is not cloudcurve.CloudcurveError:
+            assert f":class:`{cls.__name__}`" in cloudcurve.CloudcurveError.__doc__, cls
 
 
 def stub_tree():
@@ -78,6 +96,12 @@ def runtime_signature(obj):
 def test_stubs_match_the_runtime():
     tree = stub_tree()
     names = set()
+    # Annotated attributes of each stub class, for the exceptions' inherited ones.
+    stub_attributes = {
+        node.name: {i.target.id for i in node.body if isinstance(i, ast.AnnAssign)}
+        for node in tree.body
+        if isinstance(node, ast.ClassDef)
+    }
     for node in tree.body:
         if isinstance(node, ast.FunctionDef):
             names.add(node.name)
@@ -92,8 +116,14 @@ def test_stubs_match_the_runtime():
                 elif isinstance(item, ast.AnnAssign):
                     stub_members[item.target.id] = item
             runtime = set(public_members(cls))
-            if cls is cloudcurve.CloudcurveError:
-                runtime = {"kind", "parameter", "criterion"}
+            if issubclass(cls, BaseException):
+                # Exceptions: the bases as at run time, and the stub's attributes (its own and
+                # inherited) those the docstring documents.
+                assert [b.id for b in node.bases] == [b.__name__ for b in cls.__bases__], node.name
+                inherited = set().union(*(stub_attributes.get(b.__name__, set()) for b in cls.__mro__[1:]))
+                own = set(stub_members)
+                assert own <= documented_attributes(cls) <= own | inherited, node.name
+                continue
             assert {k for k in stub_members if not k.startswith("_")} == runtime, node.name
             for name, item in stub_members.items():
                 if not isinstance(item, ast.FunctionDef):

@@ -96,6 +96,7 @@ def test_refusals():
     with pytest.raises(CloudcurveError, match=r"^not a pipe surface: normal_spread = 0\.0000 < 0\.05") as info:
         cloudcurve.pipe(plane, up)
     assert info.value.kind == "not_a_pipe" and info.value.criterion == "normal_spread"
+    assert isinstance(info.value, cloudcurve.NotAPipeError) and info.value.bound == "min"
     with pytest.raises(ValueError, match=r"points must be an array of shape \(N, 3\), got 2-dimensional shape \(500, 2\)"):
         cloudcurve.pipe(plane[:, :2])
     with pytest.raises(ValueError, match="normals must have one row per point: 499 normals for 500 points"):

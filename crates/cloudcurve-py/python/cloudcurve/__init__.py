@@ -12,16 +12,44 @@ B-spline fit (§5) and pipe surfaces from points with normals (§6).
 (3, 2)
 
 Functions: :func:`reconstruct`, :func:`pipe`, :func:`generate`. Results: :class:`Reconstruction`,
-:class:`Pipe`, :class:`Curve`, :class:`Synthetic`. Errors: :class:`CloudcurveError`.
+:class:`Pipe`, :class:`Curve`, :class:`Synthetic`.
+
+Errors: everything the library refuses raises a subclass of :class:`CloudcurveError` (itself a
+``ValueError``) whose ``str()`` is the command line's message and whose attributes are the
+measured values::
+
+    CloudcurveError                 kind, detail, parameter, criterion
+    ├── NonFiniteError              index, axis, value
+    ├── TooFewPointsError           stage, needed, got
+    ├── InvalidParameterError       parameter, value, reason
+    ├── DegenerateError             points
+    ├── NotCurveLikeError           options
+    │   ├── NotElongatedError       share, rho0, h_max
+    │   ├── FallsApartError         sizes, link
+    │   ├── WalkIncompleteError     reached, h
+    │   └── TooFewOrderedError      ordered, h
+    ├── NotAPipeError               criterion, value, bound, threshold, reason
+    └── FitError                    radius, periodic, control_points, degree, points
 """
 
 from ._native import (
     RESULT_VERSION,
     CloudcurveError,
     Curve,
+    DegenerateError,
+    FallsApartError,
+    FitError,
+    InvalidParameterError,
+    NonFiniteError,
+    NotAPipeError,
+    NotCurveLikeError,
+    NotElongatedError,
     Pipe,
     Reconstruction,
     Synthetic,
+    TooFewOrderedError,
+    TooFewPointsError,
+    WalkIncompleteError,
     __version__,
     generate,
     pipe,
@@ -32,9 +60,20 @@ __all__ = [
     "RESULT_VERSION",
     "CloudcurveError",
     "Curve",
+    "DegenerateError",
+    "FallsApartError",
+    "FitError",
+    "InvalidParameterError",
+    "NonFiniteError",
+    "NotAPipeError",
+    "NotCurveLikeError",
+    "NotElongatedError",
     "Pipe",
     "Reconstruction",
     "Synthetic",
+    "TooFewOrderedError",
+    "TooFewPointsError",
+    "WalkIncompleteError",
     "__version__",
     "generate",
     "pipe",

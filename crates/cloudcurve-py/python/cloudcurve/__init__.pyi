@@ -13,9 +13,20 @@ __all__ = [
     "RESULT_VERSION",
     "CloudcurveError",
     "Curve",
+    "DegenerateError",
+    "FallsApartError",
+    "FitError",
+    "InvalidParameterError",
+    "NonFiniteError",
+    "NotAPipeError",
+    "NotCurveLikeError",
+    "NotElongatedError",
     "Pipe",
     "Reconstruction",
     "Synthetic",
+    "TooFewOrderedError",
+    "TooFewPointsError",
+    "WalkIncompleteError",
     "__version__",
     "generate",
     "pipe",
@@ -33,15 +44,104 @@ _Float = Union[float, npt.ArrayLike]
 class CloudcurveError(ValueError):
     """A refusal or failure of the library, with the message the command line prints.
 
-    ``kind`` says which (``"non_finite"``, ``"too_few_points"``, ``"invalid_parameter"``,
-    ``"degenerate"``, ``"not_curve_like"``, ``"not_a_pipe"``, ``"fit"``, ``"read"``,
-    ``"write"``, ``"other"``); ``parameter`` names the bad parameter as the command line
-    spells it; ``criterion`` names the failed pipe criterion (§6).
+    Every error the library raises is an instance of one of the subclasses below, which carry
+    the error's values as attributes. ``kind`` says which (``"non_finite"``,
+    ``"too_few_points"``, ``"invalid_parameter"``, ``"degenerate"``, ``"not_curve_like"``,
+    ``"not_a_pipe"``, ``"fit"``, ``"read"``, ``"write"``, ``"other"``); ``detail`` is a finer
+    kind for ``not_curve_like`` (the test that failed) and ``fit`` (how it failed);
+    ``parameter`` names the bad parameter as the command line spells it; ``criterion`` names
+    the failed pipe criterion (§6).
     """
 
     kind: Optional[str]
+    detail: Optional[str]
     parameter: Optional[str]
     criterion: Optional[str]
+
+class NonFiniteError(CloudcurveError):
+    """A coordinate is NaN or infinite (``kind == "non_finite"``)."""
+
+    index: int
+    axis: int
+    value: float
+
+class TooFewPointsError(CloudcurveError):
+    """Fewer points than a stage needs (``kind == "too_few_points"``)."""
+
+    stage: str
+    needed: int
+    got: int
+
+class InvalidParameterError(CloudcurveError):
+    """A parameter out of its range or an unknown name (``kind == "invalid_parameter"``).
+
+    ``parameter`` as the command line spells it, ``value`` as the message prints it,
+    ``reason`` the valid range.
+    """
+
+    value: str
+    reason: str
+
+class DegenerateError(CloudcurveError):
+    """All ``points`` points coincide (``kind == "degenerate"``)."""
+
+    points: int
+
+class NotCurveLikeError(CloudcurveError):
+    """The cloud is not one thick curve (``kind == "not_curve_like"``); the subclass says why.
+
+    ``options``: the command-line options (keywords with ``_`` for ``-``) that can help.
+    """
+
+    options: list[str]
+
+class NotElongatedError(NotCurveLikeError):
+    """Most points found no elongated neighbourhood up to ``h_max`` (noise, a filled region)."""
+
+    share: float
+    rho0: float
+    h_max: float
+
+class FallsApartError(NotCurveLikeError):
+    """The thin cloud falls apart into parts of ``sizes`` thin points (largest first) at gaps
+    wider than ``link`` = 2h; ``component=k`` reconstructs one."""
+
+    sizes: list[int]
+    link: float
+
+class WalkIncompleteError(NotCurveLikeError):
+    """The ordering walk reached only the share ``reached`` of a cloud in one piece (it
+    branches or crosses itself)."""
+
+    reached: float
+    h: float
+
+class TooFewOrderedError(NotCurveLikeError):
+    """The ordering left ``ordered`` < 2 fit points with radius ``h``."""
+
+    ordered: int
+    h: float
+
+class NotAPipeError(CloudcurveError):
+    """A pipe criterion failed (§6; ``kind == "not_a_pipe"``): ``value`` had to be at least
+    (``bound == "min"``) or at most (``"max"``) ``threshold``; ``bound`` is ``None`` and
+    ``value``/``threshold`` NaN for a criterion without a number (``"spine"``)."""
+
+    value: float
+    bound: Optional[Literal["min", "max"]]
+    threshold: float
+    reason: str
+
+class FitError(CloudcurveError):
+    """The B-spline fit failed (``kind == "fit"``); ``detail`` is ``"overflow"`` (``radius``),
+    ``"singular"`` (``periodic``, ``control_points``, ``degree``, ``points``) or
+    ``"no_count_tried"``; the attributes of the other failures are ``None``."""
+
+    radius: Optional[float]
+    periodic: Optional[bool]
+    control_points: Optional[int]
+    degree: Optional[int]
+    points: Optional[int]
 
 @final
 class Curve:
