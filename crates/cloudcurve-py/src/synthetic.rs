@@ -47,7 +47,7 @@ impl PySynthetic {
         }
     }
 
-    /// The cloud, in a seeded shuffled order, shape ``(N, D)``.
+    /// The cloud, in a seeded shuffled order, shape ``(N, D)`` (outliers included, shuffled in).
     #[getter]
     fn points<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         with_synthetic!(&self.s, s => points_array(py, &s.points))
@@ -80,7 +80,8 @@ impl PySynthetic {
         with_synthetic!(&self.s, s => s.mean_half_thickness)
     }
 
-    /// Largest half-thickness: no point lies further than this from the centre curve.
+    /// Largest half-thickness: no point lies further than this from the centre curve (the
+    /// outliers of ``generate(..., outliers=f)`` excepted).
     #[getter]
     fn max_half_thickness(&self) -> f64 {
         with_synthetic!(&self.s, s => s.max_half_thickness)
@@ -130,6 +131,10 @@ impl PySynthetic {
 ///     ``"pipe"`` only: perturbation of positions and normals, a fraction of the radius.
 /// random_normal_signs : bool
 ///     ``"pipe"`` only: flip each normal with probability ½ (unoriented normals).
+/// outliers : float
+///     Add this fraction of the points again as outliers, uniform over the bounding box, and
+///     shuffle them in (``--outliers``; e.g. 0.02; a pipe surface gets a random unit normal
+///     for each). ``truth`` and the half-thickness figures describe the curve without them.
 ///
 /// Returns
 /// -------
@@ -148,11 +153,11 @@ impl PySynthetic {
     signature = (
         shape, n = 1000, seed = 1, *, thickness = "constant".to_string(), ratio = 3.0,
         half_thickness = None, spine = "helix".to_string(), radius = None, perturbation = 0.02,
-        random_normal_signs = false
+        random_normal_signs = false, outliers = 0.0
     ),
     text_signature = "(shape, n=1000, seed=1, *, thickness='constant', ratio=3.0, \
         half_thickness=None, spine='helix', radius=None, perturbation=0.02, \
-        random_normal_signs=False)"
+        random_normal_signs=False, outliers=0.0)"
 )]
 pub fn generate(
     py: Python<'_>,
@@ -166,6 +171,7 @@ pub fn generate(
     radius: Option<f64>,
     perturbation: f64,
     random_normal_signs: bool,
+    outliers: f64,
 ) -> PyResult<PySynthetic> {
     let thickness = match thickness.as_str() {
         "constant" => Thickness::Constant,
@@ -213,7 +219,12 @@ pub fn generate(
             expected,
         ));
     };
-    Ok(PySynthetic {
-        s: made.map_err(|e| library_error(py, e))?,
-    })
+    let mut s = made.map_err(|e| library_error(py, e))?;
+    // As the command line's `--outliers`, except that a negative fraction is refused too
+    // rather than ignored (0 adds nothing and keeps the order).
+    if outliers != 0.0 {
+        with_synthetic!(&mut s, s => s.add_outliers(outliers, seed))
+            .map_err(|e| library_error(py, e))?;
+    }
+    Ok(PySynthetic { s })
 }

@@ -51,6 +51,7 @@ def test_pipe_json_is_byte_identical(cli, tmp_path):
         (["spiral", "-n", "500", "--seed", "3"], {"shape": "spiral", "n": 500, "seed": 3}),
         (["sine", "--thickness", "varying", "--ratio", "2.5"], {"shape": "sine", "thickness": "varying", "ratio": 2.5}),
         (["trefoil", "-n", "700", "--half-thickness", "0.15"], {"shape": "trefoil", "n": 700, "half_thickness": 0.15}),
+        (["sine", "-n", "900", "--seed", "4", "--outliers", "0.05"], {"shape": "sine", "n": 900, "seed": 4, "outliers": 0.05}),
     ],
 )
 def test_generate_matches_the_command_line(cli, tmp_path, args, kwargs):
@@ -65,4 +66,8 @@ def test_generate_pipe_matches_the_command_line(cli, tmp_path):
     out = tmp_path / "pipe.xyz"
     run(cli, "generate", "pipe", "--spine", "trefoil", "-n", "400", "--radius", "0.3", "--perturbation", "0.01", "--random-normal-signs", "-o", out)
     s = cloudcurve.generate("pipe", 400, spine="trefoil", radius=0.3, perturbation=0.01, random_normal_signs=True)
+    np.testing.assert_array_equal(read_xyz(out), np.hstack([s.points, s.normals]))
+    run(cli, "generate", "pipe", "-n", "400", "--outliers", "0.1", "-o", out)
+    s = cloudcurve.generate("pipe", 400, outliers=0.1)
+    assert len(s.points) == 440
     np.testing.assert_array_equal(read_xyz(out), np.hstack([s.points, s.normals]))

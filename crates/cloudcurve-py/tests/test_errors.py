@@ -340,6 +340,9 @@ def test_generate_rejects_bad_values():
         cloudcurve.generate("sine", 0)
     with pytest.raises(CloudcurveError, match="parameter ratio = 0.5 is invalid"):
         cloudcurve.generate("sine", thickness="varying", ratio=0.5)
+    for bad in [-0.1, 1.5, float("nan")]:
+        e = refusal(InvalidParameterError, cloudcurve.generate, "sine", outliers=bad)
+        assert e.parameter == "outliers" and e.reason == "must be a fraction in [0, 1]"
 
 
 def test_curve_constructor_refuses_bad_representations():

@@ -386,7 +386,7 @@ class Synthetic:
 
     @property
     def max_half_thickness(self) -> float:
-        """Largest distance of a point from the centre curve."""
+        """Largest distance of a point from the centre curve (outliers excepted)."""
 
 def reconstruct(
     points: npt.ArrayLike,
@@ -443,5 +443,6 @@ def generate(
     radius: Optional[float] = None,
     perturbation: float = 0.02,
     random_normal_signs: bool = False,
+    outliers: float = 0.0,
 ) -> Synthetic:
     """A seeded synthetic cloud with its known centre curve, as ``cloudcurve generate`` makes it."""
