@@ -67,7 +67,9 @@ impl PyPipe {
 
     /// The spine's reconstruction (a :class:`Reconstruction` of the translated cloud,
     /// Fig. 17(c)–(e)): its curve is the refitted spine, its ``fit_points`` the bin
-    /// centroids of the refit.
+    /// centroids of the refit. Its input is ``translated``, one point per surface point in
+    /// input order, so its ``thin_indices``, ``ordered_indices`` and ``outlier_indices`` name
+    /// surface points.
     #[getter]
     fn spine(&self) -> PyReconstruction {
         PyReconstruction {

@@ -49,6 +49,13 @@ macro_rules! with_rec {
 ///
 /// Every array property returns a new NumPy array (a copy); the object itself is immutable.
 /// ``to_json()`` gives the ``cloudcurve-result`` document the command line writes.
+///
+/// Arrays of points and the input: ``thin_points`` has one row per input point that was not
+/// set aside as an outlier, and ``thin_indices`` names that input point; ``ordered_points``
+/// come with ``ordered_indices`` (input indices too); ``outlier_indices`` names the points set
+/// aside. ``fit_points`` and ``samples`` are new points, not input points. For the spine of a
+/// :class:`Pipe` the input is ``Pipe.translated``, one point per surface point in input order,
+/// so its indices name surface points.
 #[pyclass(frozen, module = "cloudcurve", name = "Reconstruction")]
 pub struct PyReconstruction {
     pub(crate) rec: AnyRec,
@@ -148,29 +155,50 @@ impl PyReconstruction {
         })
     }
 
-    /// The thin cloud after the MLS passes (§2–§4), one point per input point, in input
-    /// order, shape ``(N, D)``.
+    /// The thin cloud after the MLS passes (§2–§4), shape ``(T, D)``: one point per input
+    /// point that was thinned (every input point but the outliers set aside before
+    /// thinning), in input order. Thin point ``j`` is where input point ``thin_indices[j]``
+    /// moved; ``T == N`` and ``thin_indices`` is ``arange(N)`` when no point was set aside.
     #[getter]
     fn thin_points<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         with_rec!(&self.rec, r => points_array(py, &r.cloud.thinning.points))
     }
 
+    /// For each of ``thin_points``, the index of its input point, int64, shape ``(T,)``,
+    /// ascending (the result's ``"thin_indices"``).
+    #[getter]
+    fn thin_indices<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
+        with_rec!(&self.rec, r => index_array(py, r.cloud.thin_indices().into_iter()))
+    }
+
+    /// The input points set aside as scattered outliers before thinning (not in the paper),
+    /// as input indices, int64, ascending, shape ``(N - T,)``: every input index missing from
+    /// ``thin_indices`` (``diagnostics["outliers"]["rejected_indices"]``). Empty with
+    /// ``keep_outliers=True``.
+    #[getter]
+    fn outlier_indices<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
+        with_rec!(&self.rec, r => index_array(py, r.cloud.outliers.rejected.iter().copied()))
+    }
+
     /// The thin points the ordering walk visited, in curve order (§5, Fig. 11), shape
-    /// ``(M, D)``.
+    /// ``(M, D)``; ``ordered_indices`` names their input points. With ``component=k``, only
+    /// thin points of that part.
     #[getter]
     fn ordered_points<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         with_rec!(&self.rec, r => points_array(py, &r.curve.ordering.points))
     }
 
-    /// For each of ``ordered_points``, its index in the input (and in ``thin_points``),
-    /// int64, shape ``(M,)``.
+    /// For each of ``ordered_points``, the index of its input point, int64, shape ``(M,)``:
+    /// ordered point ``i`` is the thin point of input point ``ordered_indices[i]``, that is
+    /// ``thin_points[numpy.searchsorted(thin_indices, ordered_indices)]``.
     #[getter]
     fn ordered_indices<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
         with_rec!(&self.rec, r => index_array(py, r.curve.ordering.indices.iter().copied()))
     }
 
     /// The points the B-spline was fitted to, in curve order, shape ``(K, D)``: each the mean
-    /// of the thin points around one step of the ordering walk (§5).
+    /// of the thin points around one step of the ordering walk (§5); new points, not input
+    /// points.
     #[getter]
     fn fit_points<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         with_rec!(&self.rec, r => points_array(py, &r.curve.ordering.fit_points))

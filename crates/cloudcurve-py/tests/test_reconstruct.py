@@ -70,10 +70,14 @@ def test_helix_3d_made_in_numpy_follows_the_true_centre():
 
 def test_stages_are_consistent(spiral, spiral_rec):
     rec = spiral_rec
-    assert rec.thin_points.shape == spiral.points.shape
+    t = len(rec.thin_points)
+    assert rec.thin_points.shape == (t, 2) and rec.thin_indices.shape == (t,)
+    assert t + len(rec.outlier_indices) == len(spiral.points)
     m = len(rec.ordered_points)
     assert rec.ordered_indices.shape == (m,) and rec.ordered_indices.dtype == np.int64
-    np.testing.assert_array_equal(rec.thin_points[rec.ordered_indices], rec.ordered_points)
+    # Ordered points are thin points, named by their input index (see test_indices.py).
+    thin_of = np.searchsorted(rec.thin_indices, rec.ordered_indices)
+    np.testing.assert_array_equal(rec.thin_points[thin_of], rec.ordered_points)
     assert rec.fit_points.ndim == 2 and rec.fit_points.shape[1] == 2
     assert rec.degree == rec.curve.degree == 2
     np.testing.assert_array_equal(rec.knots, rec.curve.knots)

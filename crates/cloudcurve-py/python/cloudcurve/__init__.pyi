@@ -203,7 +203,13 @@ class Curve:
 
 @final
 class Reconstruction:
-    """The result of :func:`reconstruct`: the curve, every stage, parameters, diagnostics."""
+    """The result of :func:`reconstruct`: the curve, every stage, parameters, diagnostics.
+
+    ``thin_points`` and ``ordered_points`` come with the input index of each point
+    (``thin_indices``, ``ordered_indices``); ``outlier_indices`` names the input points set
+    aside; ``fit_points`` and ``samples`` are new points. A pipe's spine indexes
+    ``Pipe.translated`` (one point per surface point, in input order).
+    """
 
     @property
     def dimension(self) -> int:
@@ -243,19 +249,30 @@ class Reconstruction:
 
     @property
     def thin_points(self) -> npt.NDArray[np.float64]:
-        """The thin cloud (§2–§4), one point per input point, in input order."""
+        """The thin cloud (§2–§4), shape ``(T, D)``: one point per input point that was not set
+        aside as an outlier, in input order; point ``j`` is where input point
+        ``thin_indices[j]`` moved."""
+
+    @property
+    def thin_indices(self) -> npt.NDArray[np.int64]:
+        """Input index of each thin point, ascending, shape ``(T,)``."""
+
+    @property
+    def outlier_indices(self) -> npt.NDArray[np.int64]:
+        """Input indices of the points set aside as outliers before thinning, ascending."""
 
     @property
     def ordered_points(self) -> npt.NDArray[np.float64]:
-        """The thin points visited by the ordering walk, in curve order (§5)."""
+        """The thin points visited by the ordering walk, in curve order (§5), shape ``(M, D)``."""
 
     @property
     def ordered_indices(self) -> npt.NDArray[np.int64]:
-        """Input index of each ordered point."""
+        """Input index of each ordered point, shape ``(M,)``: ordered point ``i`` is
+        ``thin_points[searchsorted(thin_indices, ordered_indices[i])]``."""
 
     @property
     def fit_points(self) -> npt.NDArray[np.float64]:
-        """The points the B-spline was fitted to, in curve order."""
+        """The points the B-spline was fitted to, in curve order (new points, not input points)."""
 
     @property
     def params(self) -> dict[str, Any]:
