@@ -4,7 +4,7 @@ use crate::convert::{cloud3, json_to_py, points_array, reals_array};
 use crate::curve::Curve;
 use crate::errors::library_error;
 use crate::reconstruction::{AnyRec, PyReconstruction};
-use cloudcurve::pipe::{reconstruct_pipe, Pipe, PipeParams};
+use cloudcurve::pipe::{reconstruct_pipe, Pipe, PipeParams, DEFAULT_MESH_SEGMENTS};
 use numpy::{PyArray1, PyArrayMethods};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
@@ -67,7 +67,9 @@ impl PyPipe {
 
     /// The spine's reconstruction (a :class:`Reconstruction` of the translated cloud,
     /// Fig. 17(c)–(e)): its curve is the refitted spine, its ``fit_points`` the bin
-    /// centroids of the refit.
+    /// centroids of the refit. Its input is ``translated``, one point per surface point in
+    /// input order, so its ``thin_indices``, ``ordered_indices`` and ``outlier_indices`` name
+    /// surface points.
     #[getter]
     fn spine(&self) -> PyReconstruction {
         PyReconstruction {
@@ -169,14 +171,18 @@ impl PyPipe {
     /// Parameters
     /// ----------
     /// segments : int
-    ///     Vertices per cross-section (≥ 3), as ``cloudcurve pipe --segments``.
+    ///     Vertices per cross-section (≥ 3), as ``cloudcurve pipe --segments`` (default 32,
+    ///     the library's ``DEFAULT_MESH_SEGMENTS``).
     ///
     /// Returns
     /// -------
     /// (numpy.ndarray, numpy.ndarray)
     ///     ``(vertices, faces)``: float64 ``(V, 3)`` and int64 ``(F, 3)`` vertex indices,
     ///     counter-clockwise seen from outside.
-    #[pyo3(signature = (segments = 32))]
+    #[pyo3(
+        signature = (segments = DEFAULT_MESH_SEGMENTS),
+        text_signature = "(self, segments=32)"
+    )]
     fn mesh<'py>(&self, py: Python<'py>, segments: usize) -> PyResult<Bound<'py, PyTuple>> {
         let pipe = Arc::clone(&self.pipe);
         let mesh = py
@@ -223,6 +229,13 @@ impl PyPipe {
     }
 }
 
+// `Pipe.mesh`'s text signature (what `inspect.signature` shows) and the type stub spell the
+// default out; this stops the build when the library's default moves away from them.
+const _: () = assert!(
+    DEFAULT_MESH_SEGMENTS == 32,
+    "update the text signature of Pipe.mesh and its stub in __init__.pyi"
+);
+
 /// Reconstructs a pipe surface from points on it, with or without normals (paper §6,
 /// Fig. 17): its radius, its spine curve and the distance of every point to the rebuilt pipe.
 ///
@@ -254,9 +267,10 @@ impl PyPipe {
 ///     When ``points`` or ``normals`` is not an ``(N, 3)`` array of numbers, or their
 ///     lengths differ.
 /// CloudcurveError
-///     (a ``ValueError``) for bad points or parameters and for a surface that is not a pipe
-///     (``kind == "not_a_pipe"``, ``criterion`` names the failed test), with the message the
-///     command line prints.
+///     (a ``ValueError``) with the message the command line prints: a
+///     :class:`NotAPipeError` for a surface that is not a pipe (``criterion`` names the
+///     failed test, ``value``, ``bound`` and ``threshold`` say by how much), otherwise the
+///     subclass of :func:`reconstruct` for bad points or parameters.
 #[pyfunction]
 #[pyo3(
     signature = (points, normals = None, *, radius = None, seed = 0),

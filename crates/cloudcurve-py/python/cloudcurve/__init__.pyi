@@ -13,9 +13,20 @@ __all__ = [
     "RESULT_VERSION",
     "CloudcurveError",
     "Curve",
+    "DegenerateError",
+    "FallsApartError",
+    "FitError",
+    "InvalidParameterError",
+    "NonFiniteError",
+    "NotAPipeError",
+    "NotCurveLikeError",
+    "NotElongatedError",
     "Pipe",
     "Reconstruction",
     "Synthetic",
+    "TooFewOrderedError",
+    "TooFewPointsError",
+    "WalkIncompleteError",
     "__version__",
     "generate",
     "pipe",
@@ -33,15 +44,104 @@ _Float = Union[float, npt.ArrayLike]
 class CloudcurveError(ValueError):
     """A refusal or failure of the library, with the message the command line prints.
 
-    ``kind`` says which (``"non_finite"``, ``"too_few_points"``, ``"invalid_parameter"``,
-    ``"degenerate"``, ``"not_curve_like"``, ``"not_a_pipe"``, ``"fit"``, ``"read"``,
-    ``"write"``, ``"other"``); ``parameter`` names the bad parameter as the command line
-    spells it; ``criterion`` names the failed pipe criterion (§6).
+    Every error the library raises is an instance of one of the subclasses below, which carry
+    the error's values as attributes. ``kind`` says which (``"non_finite"``,
+    ``"too_few_points"``, ``"invalid_parameter"``, ``"degenerate"``, ``"not_curve_like"``,
+    ``"not_a_pipe"``, ``"fit"``, ``"read"``, ``"write"``, ``"other"``); ``detail`` is a finer
+    kind for ``not_curve_like`` (the test that failed) and ``fit`` (how it failed);
+    ``parameter`` names the bad parameter as the command line spells it; ``criterion`` names
+    the failed pipe criterion (§6).
     """
 
     kind: Optional[str]
+    detail: Optional[str]
     parameter: Optional[str]
     criterion: Optional[str]
+
+class NonFiniteError(CloudcurveError):
+    """A coordinate is NaN or infinite (``kind == "non_finite"``)."""
+
+    index: int
+    axis: int
+    value: float
+
+class TooFewPointsError(CloudcurveError):
+    """Fewer points than a stage needs (``kind == "too_few_points"``)."""
+
+    stage: str
+    needed: int
+    got: int
+
+class InvalidParameterError(CloudcurveError):
+    """A parameter out of its range or an unknown name (``kind == "invalid_parameter"``).
+
+    ``parameter`` as the command line spells it, ``value`` as the message prints it,
+    ``reason`` the valid range.
+    """
+
+    value: str
+    reason: str
+
+class DegenerateError(CloudcurveError):
+    """All ``points`` points coincide (``kind == "degenerate"``)."""
+
+    points: int
+
+class NotCurveLikeError(CloudcurveError):
+    """The cloud is not one thick curve (``kind == "not_curve_like"``); the subclass says why.
+
+    ``options``: the command-line options (keywords with ``_`` for ``-``) that can help.
+    """
+
+    options: list[str]
+
+class NotElongatedError(NotCurveLikeError):
+    """Most points found no elongated neighbourhood up to ``h_max`` (noise, a filled region)."""
+
+    share: float
+    rho0: float
+    h_max: float
+
+class FallsApartError(NotCurveLikeError):
+    """The thin cloud falls apart into parts of ``sizes`` thin points (largest first) at gaps
+    wider than ``link`` = 2h; ``component=k`` reconstructs one."""
+
+    sizes: list[int]
+    link: float
+
+class WalkIncompleteError(NotCurveLikeError):
+    """The ordering walk reached only the share ``reached`` of a cloud in one piece (it
+    branches or crosses itself)."""
+
+    reached: float
+    h: float
+
+class TooFewOrderedError(NotCurveLikeError):
+    """The ordering left ``ordered`` < 2 fit points with radius ``h``."""
+
+    ordered: int
+    h: float
+
+class NotAPipeError(CloudcurveError):
+    """A pipe criterion failed (§6; ``kind == "not_a_pipe"``): ``value`` had to be at least
+    (``bound == "min"``) or at most (``"max"``) ``threshold``; ``bound`` is ``None`` and
+    ``value``/``threshold`` NaN for a criterion without a number (``"spine"``)."""
+
+    value: float
+    bound: Optional[Literal["min", "max"]]
+    threshold: float
+    reason: str
+
+class FitError(CloudcurveError):
+    """The B-spline fit failed (``kind == "fit"``); ``detail`` is ``"overflow"`` (``radius``),
+    ``"singular"`` (``periodic``, ``control_points``, ``degree``, ``points``) or
+    ``"no_count_tried"``; the attributes of the other failures are ``None``."""
+
+    radius: Optional[float]
+    periodic: Optional[bool]
+    control_points: Optional[int]
+    degree: Optional[int]
+    points: Optional[int]
 
 @final
 class Curve:
@@ -103,7 +203,13 @@ class Curve:
 
 @final
 class Reconstruction:
-    """The result of :func:`reconstruct`: the curve, every stage, parameters, diagnostics."""
+    """The result of :func:`reconstruct`: the curve, every stage, parameters, diagnostics.
+
+    ``thin_points`` and ``ordered_points`` come with the input index of each point
+    (``thin_indices``, ``ordered_indices``); ``outlier_indices`` names the input points set
+    aside; ``fit_points`` and ``samples`` are new points. A pipe's spine indexes
+    ``Pipe.translated`` (one point per surface point, in input order).
+    """
 
     @property
     def dimension(self) -> int:
@@ -143,19 +249,30 @@ class Reconstruction:
 
     @property
     def thin_points(self) -> npt.NDArray[np.float64]:
-        """The thin cloud (§2–§4), one point per input point, in input order."""
+        """The thin cloud (§2–§4), shape ``(T, D)``: one point per input point that was not set
+        aside as an outlier, in input order; point ``j`` is where input point
+        ``thin_indices[j]`` moved."""
+
+    @property
+    def thin_indices(self) -> npt.NDArray[np.int64]:
+        """Input index of each thin point, ascending, shape ``(T,)``."""
+
+    @property
+    def outlier_indices(self) -> npt.NDArray[np.int64]:
+        """Input indices of the points set aside as outliers before thinning, ascending."""
 
     @property
     def ordered_points(self) -> npt.NDArray[np.float64]:
-        """The thin points visited by the ordering walk, in curve order (§5)."""
+        """The thin points visited by the ordering walk, in curve order (§5), shape ``(M, D)``."""
 
     @property
     def ordered_indices(self) -> npt.NDArray[np.int64]:
-        """Input index of each ordered point."""
+        """Input index of each ordered point, shape ``(M,)``: ordered point ``i`` is
+        ``thin_points[searchsorted(thin_indices, ordered_indices[i])]``."""
 
     @property
     def fit_points(self) -> npt.NDArray[np.float64]:
-        """The points the B-spline was fitted to, in curve order."""
+        """The points the B-spline was fitted to, in curve order (new points, not input points)."""
 
     @property
     def params(self) -> dict[str, Any]:
@@ -286,7 +403,7 @@ class Synthetic:
 
     @property
     def max_half_thickness(self) -> float:
-        """Largest distance of a point from the centre curve."""
+        """Largest distance of a point from the centre curve (outliers excepted)."""
 
 def reconstruct(
     points: npt.ArrayLike,
@@ -343,5 +460,6 @@ def generate(
     radius: Optional[float] = None,
     perturbation: float = 0.02,
     random_normal_signs: bool = False,
+    outliers: float = 0.0,
 ) -> Synthetic:
     """A seeded synthetic cloud with its known centre curve, as ``cloudcurve generate`` makes it."""
