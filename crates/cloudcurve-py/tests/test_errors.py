@@ -318,11 +318,6 @@ def test_messages_are_the_command_lines(cli, tmp_path, points):
     assert str(info.value) == cli_error(cli, ["generate", "pipe", "--spine", "ellipse", "-o", str(tmp_path / "g.xyz")])
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="the command line prints a NotCurveLike refusal twice: Error::NotCurveLike wraps it "
-    "with #[from], so it is also the error's source, and `{err:#}` appends the source's message",
-)
 @pytest.mark.parametrize("name", ["noise", "cross", "parts"])
 def test_not_curve_like_messages_are_the_command_lines(cli, tmp_path, name):
     cloud = {"noise": noise, "cross": cross, "parts": two_sines}[name]()

@@ -45,8 +45,11 @@ pub enum Error {
         points: usize,
     },
     /// The cloud does not look like a single curve; the variant says which test failed.
+    ///
+    /// Its message includes the inner refusal's, so the inner one is not also its
+    /// [`source`](std::error::Error::source) (a printed error chain does not repeat it).
     #[error("the cloud is not curve-like: {0}")]
-    NotCurveLike(#[from] NotCurveLike),
+    NotCurveLike(NotCurveLike),
     /// The surface points do not describe a pipe surface (paper §6): a measured criterion
     /// failed, so no spine is fabricated.
     #[error("not a pipe surface: {}", not_a_pipe(criterion, *value, *bound, *threshold, reason))]
@@ -64,8 +67,10 @@ pub enum Error {
         reason: String,
     },
     /// The B-spline fit failed.
+    ///
+    /// As for [`Error::NotCurveLike`], the inner error is part of the message, not a source.
     #[error("curve fit failed: {0}")]
-    Fit(#[from] FitError),
+    Fit(FitError),
     /// Reading an input file failed.
     #[cfg(feature = "io")]
     #[error(transparent)]
@@ -81,6 +86,18 @@ pub enum Error {
         /// The underlying error.
         error: std::io::Error,
     },
+}
+
+impl From<NotCurveLike> for Error {
+    fn from(e: NotCurveLike) -> Self {
+        Error::NotCurveLike(e)
+    }
+}
+
+impl From<FitError> for Error {
+    fn from(e: FitError) -> Self {
+        Error::Fit(e)
+    }
 }
 
 /// `Result` with the library's [`Error`].
@@ -281,6 +298,18 @@ mod tests {
             e.to_string(),
             "not a pipe surface: surface_rms = 0.2594 > 0.25: far"
         );
+    }
+
+    #[test]
+    fn typed_refusals_are_not_repeated_as_sources() {
+        use std::error::Error as _;
+        let e = Error::from(NotCurveLike::WalkIncomplete {
+            reached: 0.5,
+            h: 1.0,
+        });
+        assert!(e.source().is_none());
+        let e = Error::from(FitError::NoCountTried);
+        assert!(e.source().is_none());
     }
 
     #[test]
