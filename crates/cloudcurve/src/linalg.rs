@@ -1,7 +1,10 @@
 //! Small dense linear algebra for `D × D` symmetric matrices and tiny normal equations.
 //!
 //! The MLS step needs the principal axes of a weighted covariance (2×2 or 3×3) and the
-//! solution of a 3×3 weighted least-squares system, millions of times. A cyclic Jacobi sweep
+//! solution of a 3×3 weighted least-squares system, millions of times. The stages build
+//! their scatter and covariance matrices here ([`centroid`], [`scatter`], [`covariance`],
+//! [`principal_axes`], [`weighted_moments`], [`weighted_covariance`]), each summing its
+//! terms in input order, so a result does not depend on which stage computes it. A cyclic Jacobi sweep
 //! works for any const `D` without the trait bounds a generic nalgebra `SymmetricEigen`
 //! would put on every function of the pipeline, and is exact to rounding for these sizes.
 
@@ -87,6 +90,114 @@ pub fn symmetric_eigen<const D: usize>(a: &[[Real; D]; D]) -> SymmetricEigen<D> 
         values: std::array::from_fn(|k| m[order[k]][order[k]]),
         vectors: std::array::from_fn(|k| std::array::from_fn(|r| v[r][order[k]])),
     }
+}
+
+/// The mean of `points`, summed in order as `Σ pᵢ / n` (each term divided, so the sum stays
+/// well scaled); the origin for no points.
+pub fn centroid<const D: usize>(points: impl ExactSizeIterator<Item = Point<D>>) -> Point<D> {
+    let n = points.len() as Real;
+    let mut mean = [0.0; D];
+    for p in points {
+        for k in 0..D {
+            mean[k] += p[k] / n;
+        }
+    }
+    mean
+}
+
+/// `Σ (pᵢ − c)(pᵢ − c)ᵀ / divisor`, each term divided, summed in order (both triangles set).
+fn scatter_divided<const D: usize>(
+    points: impl Iterator<Item = Point<D>>,
+    centre: &Point<D>,
+    divisor: Real,
+) -> [[Real; D]; D] {
+    let mut m = [[0.0; D]; D];
+    for p in points {
+        let d: Point<D> = std::array::from_fn(|k| p[k] - centre[k]);
+        for a in 0..D {
+            for b in a..D {
+                m[a][b] += d[a] * d[b] / divisor;
+            }
+        }
+    }
+    for a in 0..D {
+        for b in 0..a {
+            m[a][b] = m[b][a];
+        }
+    }
+    m
+}
+
+/// The scatter matrix `Σ (pᵢ − c)(pᵢ − c)ᵀ` of `points` about `centre`, summed in order.
+///
+/// About the origin (`centre = [0; D]`) it is the orientation tensor `Σ vᵢ vᵢᵀ` of vectors;
+/// about their [`centroid`] it is `n` times their covariance (same principal axes).
+pub fn scatter<const D: usize>(
+    points: impl IntoIterator<Item = Point<D>>,
+    centre: &Point<D>,
+) -> [[Real; D]; D] {
+    // Dividing by 1 is exact: the same bits as the undivided sum.
+    scatter_divided(points.into_iter(), centre, 1.0)
+}
+
+/// The covariance `Σ (pᵢ − c)(pᵢ − c)ᵀ / n` of `points` about `centre` (normally their
+/// [`centroid`]), each term divided by `n` as it is summed; zero for no points.
+pub fn covariance<const D: usize>(
+    points: impl ExactSizeIterator<Item = Point<D>>,
+    centre: &Point<D>,
+) -> [[Real; D]; D] {
+    let n = points.len() as Real;
+    scatter_divided(points, centre, n)
+}
+
+/// The principal axes of `points` about `centre`: the [`symmetric_eigen`] decomposition of
+/// their [`scatter`] matrix (axes largest spread first; the eigenvalues are `n` times the
+/// variances along them).
+pub fn principal_axes<const D: usize>(
+    points: impl IntoIterator<Item = Point<D>>,
+    centre: &Point<D>,
+) -> SymmetricEigen<D> {
+    symmetric_eigen(&scatter(points, centre))
+}
+
+/// Weighted mean and covariance (normalised by the weight sum) in one pass over raw moments:
+/// `mean = Σ wᵢ vᵢ / W`, `cov = Σ wᵢ vᵢ vᵢᵀ / W − mean meanᵀ`, `W = Σ wᵢ`, over the pairs
+/// `(vᵢ, wᵢ)` with `wᵢ > 0`.
+///
+/// One pass suits vectors taken relative to a nearby origin (a local neighbourhood about its
+/// centre point), where the raw moments stay well scaled; for far-off data use the two-pass
+/// [`weighted_covariance`]. Returns `None` when no weight is positive.
+pub fn weighted_moments<const D: usize>(
+    vectors: impl IntoIterator<Item = (Point<D>, Real)>,
+) -> Option<(Point<D>, [[Real; D]; D])> {
+    let mut wsum = 0.0;
+    let mut mean = [0.0; D];
+    let mut cov = [[0.0; D]; D];
+    for (v, w) in vectors {
+        if w <= 0.0 {
+            continue;
+        }
+        wsum += w;
+        for a in 0..D {
+            mean[a] += w * v[a];
+            for b in a..D {
+                cov[a][b] += w * v[a] * v[b];
+            }
+        }
+    }
+    if wsum <= 0.0 {
+        return None;
+    }
+    for m in mean.iter_mut() {
+        *m /= wsum;
+    }
+    for a in 0..D {
+        for b in a..D {
+            cov[a][b] = cov[a][b] / wsum - mean[a] * mean[b];
+            cov[b][a] = cov[a][b];
+        }
+    }
+    Some((mean, cov))
 }
 
 /// Weighted mean and weighted covariance (normalised by the weight sum) of `points`.
@@ -205,6 +316,59 @@ mod tests {
             [0.2, 0.0, 3.0, 0.5],
             [0.3, 0.0, 0.5, 1.0],
         ]);
+    }
+
+    #[test]
+    fn covariance_helpers_sum_in_order() {
+        let pts = [
+            [1.0, 2.0, 0.5],
+            [0.1, -3.0, 2.0],
+            [4.0, 0.3, -1.0],
+            [0.7, 0.7, 0.2],
+        ];
+        let n = pts.len() as Real;
+        let c = centroid(pts.iter().copied());
+        let mut want_c = [0.0; 3];
+        let mut want_s = [[0.0; 3]; 3];
+        let mut want_v = [[0.0; 3]; 3];
+        for p in &pts {
+            for k in 0..3 {
+                want_c[k] += p[k] / n;
+            }
+        }
+        for p in &pts {
+            for a in 0..3 {
+                for b in 0..3 {
+                    want_s[a][b] += (p[a] - c[a]) * (p[b] - c[b]);
+                    want_v[a][b] += (p[a] - c[a]) * (p[b] - c[b]) / n;
+                }
+            }
+        }
+        assert_eq!(c, want_c);
+        assert_eq!(scatter(pts.iter().copied(), &c), want_s);
+        assert_eq!(covariance(pts.iter().copied(), &c), want_v);
+        let axes = principal_axes(pts.iter().copied(), &c);
+        assert_eq!(axes.values, symmetric_eigen(&want_s).values);
+        assert_eq!(centroid(std::iter::empty::<Point<2>>()), [0.0; 2]);
+
+        // Weighted raw moments: the same as the two-pass form up to rounding, None without a
+        // positive weight.
+        let wv: Vec<(Point<3>, Real)> = pts
+            .iter()
+            .zip([1.0, 0.5, 0.0, 2.0])
+            .map(|(p, w)| (*p, w))
+            .collect();
+        let (m1, c1) = weighted_moments(wv.iter().copied()).unwrap();
+        let (m2, c2) = weighted_covariance(wv.iter().copied()).unwrap();
+        for a in 0..3 {
+            assert!((m1[a] - m2[a]).abs() < 1e-12);
+            for b in 0..3 {
+                assert!((c1[a][b] - c2[a][b]).abs() < 1e-12);
+                assert_eq!(c1[a][b], c1[b][a]);
+            }
+        }
+        assert!(weighted_moments(pts.iter().map(|p| (*p, 0.0))).is_none());
+        assert!(weighted_moments(std::iter::empty::<(Point<3>, Real)>()).is_none());
     }
 
     #[test]

@@ -1,7 +1,7 @@
 //! Ordering a thin cloud into a polyline (paper §5, Fig. 11).
 
 use crate::error::{Error, Result};
-use crate::linalg::symmetric_eigen;
+use crate::linalg::principal_axes;
 use crate::mls::{mls_step, Weight};
 use crate::neighbours::NeighbourIndex;
 use crate::point::{add, dist, dot, normalize, scale, sub, Point, Real};
@@ -288,25 +288,11 @@ impl<const D: usize> Walker<'_, D> {
         if self.ball.len() < 2 {
             return None;
         }
-        let mut cov = [[0.0; D]; D];
-        let mut mean = [0.0; D];
-        for &j in &self.ball {
-            let v = sub(&self.pts[j], c);
-            for k in 0..D {
-                mean[k] += v[k];
-            }
-        }
-        let n = self.ball.len() as Real;
-        mean = scale(&mean, 1.0 / n);
-        for &j in &self.ball {
-            let v = sub(&sub(&self.pts[j], c), &mean);
-            for a in 0..D {
-                for b in a..D {
-                    cov[a][b] += v[a] * v[b];
-                }
-            }
-        }
-        let e = symmetric_eigen(&cov);
+        // Relative to the ball's centre point, so the sums stay well scaled.
+        let offsets = || self.ball.iter().map(|&j| sub(&self.pts[j], c));
+        let sum = offsets().fold([0.0; D], |s, v| add(&s, &v));
+        let mean = scale(&sum, 1.0 / self.ball.len() as Real);
+        let e = principal_axes(offsets(), &mean);
         if e.values[0] > 0.0 {
             Some(e.vectors[0])
         } else {

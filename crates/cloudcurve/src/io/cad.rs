@@ -6,7 +6,7 @@ use std::path::Path;
 
 use crate::bspline::BSpline;
 use crate::error::{Error, Result};
-use crate::linalg::symmetric_eigen;
+use crate::linalg::{centroid, principal_axes};
 use crate::point::{dist, Point, Real};
 
 /// A CAD exchange format for one B-spline curve.
@@ -312,22 +312,8 @@ const PLANAR_TOLERANCE: Real = 1e-12;
 /// call such a curve non-planar rather than pick one).
 fn plane_normal(points: &[[Real; 3]]) -> Option<[Real; 3]> {
     let n = points.len() as Real;
-    let mut centre = [0.0; 3];
-    for q in points {
-        for k in 0..3 {
-            centre[k] += q[k] / n;
-        }
-    }
-    let mut cov = [[0.0; 3]; 3];
-    for q in points {
-        let d = [q[0] - centre[0], q[1] - centre[1], q[2] - centre[2]];
-        for i in 0..3 {
-            for j in 0..3 {
-                cov[i][j] += d[i] * d[j];
-            }
-        }
-    }
-    let eig = symmetric_eigen(&cov);
+    let centre = centroid(points.iter().copied());
+    let eig = principal_axes(points.iter().copied(), &centre);
     let normal = eig.vectors[2];
     let extent = points.iter().map(|q| dist(q, &centre)).fold(0.0, Real::max);
     let off = points

@@ -1,7 +1,7 @@
 //! One moving least-squares step for a point (paper §2, eqs. 1–4 and 8; §4 for D ≥ 3).
 
 use super::weights::Weight;
-use crate::linalg::{solve3, symmetric_eigen};
+use crate::linalg::{solve3, symmetric_eigen, weighted_moments};
 use crate::point::{add_scaled, dot, sub, Point, Real};
 
 /// The outcome of one MLS step for a point `P*`.
@@ -81,35 +81,11 @@ pub fn mls_step<const D: usize>(
     let star = *star;
     // Weighted mean and covariance in one pass, from raw moments relative to P* (the
     // neighbourhood is local, so the moments stay well scaled).
-    let mut wsum = 0.0;
-    let mut mean = [0.0; D];
-    let mut cov = [[0.0; D]; D];
-    for &(j, d) in members {
-        let w = weight.at(d, h);
-        if w <= 0.0 {
-            continue;
-        }
-        let v = sub(&points[j as usize], &star);
-        wsum += w;
-        for a in 0..D {
-            mean[a] += w * v[a];
-            for b in a..D {
-                cov[a][b] += w * v[a] * v[b];
-            }
-        }
-    }
-    if wsum <= 0.0 {
-        return None;
-    }
-    for m in mean.iter_mut() {
-        *m /= wsum;
-    }
-    for a in 0..D {
-        for b in a..D {
-            cov[a][b] = cov[a][b] / wsum - mean[a] * mean[b];
-            cov[b][a] = cov[a][b];
-        }
-    }
+    let (mean, cov) = weighted_moments(
+        members
+            .iter()
+            .map(|&(j, d)| (sub(&points[j as usize], &star), weight.at(d, h))),
+    )?;
     let eig = symmetric_eigen(&cov);
     let ex = eig.vectors[0];
     let ey = if D >= 2 { eig.vectors[1] } else { [0.0; D] };

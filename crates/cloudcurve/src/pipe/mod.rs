@@ -50,7 +50,7 @@ pub use radius::{RadiusEstimate, RadiusMethod};
 pub use tube_mesh::{MeshFormat, TubeMesh};
 
 use crate::error::{Error, Result};
-use crate::linalg::symmetric_eigen;
+use crate::linalg::{centroid, covariance, principal_axes, symmetric_eigen};
 use crate::metrics::{distance_summary, Distances};
 use crate::neighbours::NeighbourIndex;
 use crate::point::{dist, validate_finite, Aabb, Point, Real};
@@ -221,15 +221,7 @@ fn max_criterion(name: &'static str, value: Real, threshold: Real) -> Criterion 
 
 /// `λ₂/λ₁` of `Σ vᵢ vᵢᵀ` (sign-free).
 fn tensor_spread(vectors: &[Point<3>]) -> Real {
-    let mut m = [[0.0; 3]; 3];
-    for v in vectors {
-        for a in 0..3 {
-            for b in a..3 {
-                m[a][b] += v[a] * v[b];
-            }
-        }
-    }
-    let e = symmetric_eigen(&m);
+    let e = principal_axes(vectors.iter().copied(), &[0.0; 3]);
     if e.values[0] > 0.0 {
         e.values[1].max(0.0) / e.values[0]
     } else {
@@ -239,22 +231,9 @@ fn tensor_spread(vectors: &[Point<3>]) -> Real {
 
 /// `√λ₁` of the covariance of `points`.
 fn principal_std(points: &[Point<3>]) -> Real {
-    let n = points.len().max(1) as Real;
-    let mut mean = [0.0; 3];
-    for p in points {
-        for a in 0..3 {
-            mean[a] += p[a] / n;
-        }
-    }
-    let mut m = [[0.0; 3]; 3];
-    for p in points {
-        for a in 0..3 {
-            for b in a..3 {
-                m[a][b] += (p[a] - mean[a]) * (p[b] - mean[b]) / n;
-            }
-        }
-    }
-    symmetric_eigen(&m).values[0].max(0.0).sqrt()
+    let mean = centroid(points.iter().copied());
+    let cov = covariance(points.iter().copied(), &mean);
+    symmetric_eigen(&cov).values[0].max(0.0).sqrt()
 }
 
 /// Reconstructs a pipe surface from points on it, with or without normals (paper §6).

@@ -3,7 +3,7 @@
 //! "the (unit) normal vector at each data point has already been estimated").
 
 use crate::error::{Error, Result};
-use crate::linalg::symmetric_eigen;
+use crate::linalg::{centroid, principal_axes};
 use crate::neighbours::NeighbourIndex;
 use crate::point::{dot, normalize, scale, sub, Point, Real};
 use rayon::prelude::*;
@@ -53,23 +53,8 @@ pub fn estimate_normals(points: &[Point<3>], index: &NeighbourIndex<3>) -> Vec<P
         .par_iter()
         .map(|p| {
             let nb = index.nearest(p, NORMAL_NEIGHBOURS + 1);
-            let k = nb.len().max(1) as Real;
-            let mut mean = [0.0; 3];
-            for &(j, _) in &nb {
-                for a in 0..3 {
-                    mean[a] += points[j][a] / k;
-                }
-            }
-            let mut cov = [[0.0; 3]; 3];
-            for &(j, _) in &nb {
-                let d = sub(&points[j], &mean);
-                for a in 0..3 {
-                    for b in a..3 {
-                        cov[a][b] += d[a] * d[b];
-                    }
-                }
-            }
-            symmetric_eigen(&cov).vectors[2]
+            let neighbours = || nb.iter().map(|&(j, _)| points[j]);
+            principal_axes(neighbours(), &centroid(neighbours())).vectors[2]
         })
         .collect()
 }

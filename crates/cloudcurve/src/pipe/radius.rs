@@ -6,7 +6,7 @@
 //! every normal line of a pipe meets the spine, at distance `r` from its surface point.
 
 use crate::bspline::{BSpline, Projector};
-use crate::linalg::symmetric_eigen;
+use crate::linalg::{centroid, covariance, symmetric_eigen};
 use crate::neighbours::NeighbourIndex;
 use crate::point::{dot, sub, Point, Real};
 use rayon::prelude::*;
@@ -73,20 +73,10 @@ pub struct LocalRadius {
 /// The per-patch radius of the normal lines of `nb` (indices into `points`/`inward`), and the
 /// patch's `λ₃/λ₂`.
 fn patch_radius(points: &[Point<3>], inward: &[Point<3>], nb: &[usize]) -> (Option<Real>, Real) {
-    let k = nb.len() as Real;
-    let mut m = [[0.0; 3]; 3];
-    let (mut pbar, mut nbar) = ([0.0; 3], [0.0; 3]);
-    for &j in nb {
-        let n = &inward[j];
-        for a in 0..3 {
-            for b in a..3 {
-                m[a][b] += n[a] * n[b] / k;
-            }
-            pbar[a] += points[j][a] / k;
-            nbar[a] += n[a] / k;
-        }
-    }
-    let eig = symmetric_eigen(&m);
+    let normals = || nb.iter().map(|&j| inward[j]);
+    let pbar = centroid(nb.iter().map(|&j| points[j]));
+    let nbar = centroid(normals());
+    let eig = symmetric_eigen(&covariance(normals(), &[0.0; 3]));
     let cyl = if eig.values[1] > 0.0 {
         (eig.values[2].max(0.0) / eig.values[1]).min(1.0)
     } else {
