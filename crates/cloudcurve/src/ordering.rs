@@ -6,6 +6,7 @@ use crate::mls::{mls_step, Weight};
 use crate::neighbours::NeighbourIndex;
 use crate::point::{add, dist, dot, normalize, scale, sub, Point, Real};
 use crate::rng::Rng;
+use crate::stats::median_in_place;
 
 /// Parameters of the ordering walk.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -615,12 +616,7 @@ fn attempt<const D: usize>(w: &mut Walker<'_, D>, start: usize) -> Ordering<D> {
         noise.extend(sigma);
     }
     let fit_points = tidy(fit_points, closed, 0.25 * w.h);
-    let fit_noise = if noise.is_empty() {
-        0.0
-    } else {
-        let mid = noise.len() / 2;
-        *noise.select_nth_unstable_by(mid, |a, b| a.total_cmp(b)).1
-    };
+    let fit_noise = median_in_place(&mut noise).unwrap_or(0.0);
     let unvisited = w.consumed.iter().filter(|&&c| c == FREE).count();
     Ordering {
         points: indices.iter().map(|&i| thin[i as usize]).collect(),

@@ -9,6 +9,7 @@ use crate::bspline::{BSpline, Projector};
 use crate::linalg::{centroid, covariance, symmetric_eigen};
 use crate::neighbours::NeighbourIndex;
 use crate::point::{dot, sub, Point, Real};
+use crate::stats::median_mean;
 use rayon::prelude::*;
 use serde::Serialize;
 
@@ -134,29 +135,14 @@ pub fn local_radius(
         .collect();
     let estimates: Vec<Real> = results.iter().filter_map(|r| r.0).collect();
     let cyls: Vec<Real> = results.iter().map(|r| r.1).collect();
-    let median = median(&estimates);
+    let median = median_mean(&estimates);
     let dev: Vec<Real> = estimates.iter().map(|r| (r - median).abs()).collect();
     LocalRadius {
         median,
-        spread: 1.4826 * self::median(&dev),
+        spread: 1.4826 * median_mean(&dev),
         estimates,
-        cylindricity: self::median(&cyls),
+        cylindricity: median_mean(&cyls),
         patches: centres.len(),
-    }
-}
-
-/// Median (mean of the two middle values for an even count); `NaN` for an empty slice.
-pub(crate) fn median(values: &[Real]) -> Real {
-    if values.is_empty() {
-        return Real::NAN;
-    }
-    let mut v = values.to_vec();
-    v.sort_by(|a, b| a.total_cmp(b));
-    let n = v.len();
-    if n % 2 == 1 {
-        v[n / 2]
-    } else {
-        0.5 * (v[n / 2 - 1] + v[n / 2])
     }
 }
 
@@ -251,12 +237,5 @@ mod tests {
         assert_eq!((r, n), (2.0, 2));
         assert!((se - 1.0).abs() < 1e-12);
         assert!(spine_radius(&[]).0.is_nan());
-    }
-
-    #[test]
-    fn median_of_even_and_odd_counts() {
-        assert_eq!(median(&[3.0, 1.0, 2.0]), 2.0);
-        assert_eq!(median(&[4.0, 1.0, 2.0, 3.0]), 2.5);
-        assert!(median(&[]).is_nan());
     }
 }
