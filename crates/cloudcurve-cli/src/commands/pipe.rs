@@ -3,8 +3,8 @@
 use super::{about_input, cad_description, cad_formats, push_cad_outputs, write_files};
 use crate::args::PipeArgs;
 use anyhow::{bail, Result};
-use cloudcurve::io;
-use cloudcurve::pipe::{reconstruct_pipe, MeshFormat, PipeParams};
+use cloudcurve::io::{self, MeshFormat};
+use cloudcurve::pipe::{reconstruct_pipe, PipeParams};
 use std::path::PathBuf;
 
 /// Runs the command.
@@ -52,7 +52,7 @@ pub fn run(a: &PipeArgs) -> Result<()> {
         );
         for (path, format) in &meshes {
             let mut b = Vec::new();
-            mesh.write(&mut b, *format, &comment)?;
+            format.write(&mut b, &mesh, &comment)?;
             outputs.push((path.clone(), b));
         }
     }

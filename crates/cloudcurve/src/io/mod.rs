@@ -18,8 +18,9 @@
 //! # Output
 //! [`write_atomic`] writes any file through a temporary file and a rename, so a reader never
 //! sees a half-written file ([`write_files_atomic`]: several files, all or none). The
-//! `write_*` functions format points and polylines as XYZ, PLY, OBJ and CSV into any
-//! [`std::io::Write`]:
+//! `write_*` functions format points and polylines as XYZ, PLY, OBJ and CSV, and triangle
+//! meshes (the rebuilt pipe, [`TubeMesh`]) as OBJ, PLY and binary STL ([`MeshFormat`]), into
+//! any [`std::io::Write`]:
 //!
 //! ```no_run
 //! use cloudcurve::io::{write_atomic, write_polyline_ply};
@@ -50,6 +51,7 @@
 //! ```
 //!
 //! [`BSpline`]: crate::bspline::BSpline
+//! [`TubeMesh`]: crate::pipe::TubeMesh
 //! [`BSpline::evaluate`]: crate::bspline::BSpline::evaluate
 
 mod atomic_write;
@@ -58,6 +60,7 @@ mod dxf;
 mod error;
 mod iges;
 mod lines;
+mod mesh;
 mod ply;
 pub mod result_json;
 mod step;
@@ -75,6 +78,7 @@ pub use cad::{clamped_form, CadHeader, CurveFormat, CURVE_EXTENSIONS};
 pub use dxf::write_dxf;
 pub use error::{ReadError, ReadErrorKind};
 pub use iges::write_iges;
+pub use mesh::{write_mesh_obj, write_mesh_ply, write_mesh_stl, MeshFormat};
 pub use step::write_step;
 pub use write::{
     write_points_ply, write_points_xyz, write_polyline_obj, write_polyline_ply, write_samples_csv,

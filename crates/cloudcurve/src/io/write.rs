@@ -1,4 +1,5 @@
-//! Writers for points and polylines: XYZ, ASCII PLY, OBJ and CSV.
+//! Writers for points and polylines: XYZ, ASCII PLY, OBJ and CSV (and the lines the mesh
+//! writers share with them).
 //!
 //! Numbers are written with Rust's shortest round-trip formatting (`{:?}` of `f64`: `0.1`,
 //! `1.0`, `1e-17`), so reading a written file gives back the same bits. Each writer takes
@@ -20,7 +21,7 @@ fn xyz<const D: usize>(p: &Point<D>) -> [Real; 3] {
 }
 
 /// One `PREFIX line` per line of `comment`; nothing for an empty comment.
-fn comment_lines(w: &mut dyn Write, prefix: &str, comment: &str) -> io::Result<()> {
+pub(super) fn comment_lines(w: &mut dyn Write, prefix: &str, comment: &str) -> io::Result<()> {
     for line in comment.lines() {
         writeln!(w, "{prefix} {line}")?;
     }
@@ -28,7 +29,11 @@ fn comment_lines(w: &mut dyn Write, prefix: &str, comment: &str) -> io::Result<(
 }
 
 /// The PLY header up to and including the vertex properties.
-fn ply_vertex_header(w: &mut dyn Write, vertices: usize, comment: &str) -> io::Result<()> {
+pub(super) fn ply_vertex_header(
+    w: &mut dyn Write,
+    vertices: usize,
+    comment: &str,
+) -> io::Result<()> {
     writeln!(w, "ply\nformat ascii 1.0")?;
     comment_lines(w, "comment", comment)?;
     writeln!(
@@ -37,10 +42,26 @@ fn ply_vertex_header(w: &mut dyn Write, vertices: usize, comment: &str) -> io::R
     )
 }
 
-fn ply_vertices<const D: usize>(w: &mut dyn Write, points: &[Point<D>]) -> io::Result<()> {
+/// One `x y z` line a point (`z = 0` for 2D): the body of a PLY `vertex` element.
+pub(super) fn ply_vertices<const D: usize>(
+    w: &mut dyn Write,
+    points: &[Point<D>],
+) -> io::Result<()> {
     for p in points {
         let [x, y, z] = xyz(p);
         writeln!(w, "{x:?} {y:?} {z:?}")?;
+    }
+    Ok(())
+}
+
+/// One OBJ `v x y z` line a point (`z = 0` for 2D).
+pub(super) fn obj_vertices<const D: usize>(
+    w: &mut dyn Write,
+    points: &[Point<D>],
+) -> io::Result<()> {
+    for p in points {
+        let [x, y, z] = xyz(p);
+        writeln!(w, "v {x:?} {y:?} {z:?}")?;
     }
     Ok(())
 }
@@ -137,10 +158,7 @@ pub fn write_polyline_obj<const D: usize>(
 ) -> io::Result<()> {
     const { assert_2d_or_3d::<D>() };
     comment_lines(w, "#", comment)?;
-    for p in points {
-        let [x, y, z] = xyz(p);
-        writeln!(w, "v {x:?} {y:?} {z:?}")?;
-    }
+    obj_vertices(w, points)?;
     if points.len() >= 2 {
         w.write_all(b"l")?;
         for i in 1..=points.len() {

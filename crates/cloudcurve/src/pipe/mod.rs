@@ -47,7 +47,7 @@ pub mod tube_mesh;
 
 pub use frames::{rotation_minimising_frames, Frame, Frames};
 pub use radius::{RadiusEstimate, RadiusMethod};
-pub use tube_mesh::{MeshFormat, TubeMesh};
+pub use tube_mesh::TubeMesh;
 
 use crate::error::{Error, Result};
 use crate::linalg::{centroid, covariance, principal_axes, symmetric_eigen};

@@ -1,12 +1,10 @@
-//! The rebuilt pipe as a triangle mesh (paper Fig. 17(f)) and its OBJ, PLY and binary STL
-//! writers.
+//! The rebuilt pipe as a triangle mesh (paper Fig. 17(f)). Its OBJ, PLY and binary STL
+//! writers are in the `io` module (`io::MeshFormat`, feature `io`).
 
 use super::frames::{cross, rotation_minimising_frames};
 use crate::bspline::BSpline;
 use crate::error::{Error, Result};
 use crate::point::{add_scaled, normalize, scale, sub, Point, Real};
-use std::io::{self, Write};
-use std::path::Path;
 
 /// A triangle mesh: vertices and triangles of 0-based vertex indices, counter-clockwise seen
 /// from outside (normals point out of the pipe).
@@ -20,40 +18,6 @@ pub struct TubeMesh {
     pub closed: bool,
     /// Twist angle spread over a closed loop to join it ([`super::frames::Frames::closure_angle`]).
     pub closure_angle: Real,
-}
-
-/// The mesh file formats.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum MeshFormat {
-    /// Wavefront OBJ (`v` and `f` lines).
-    Obj,
-    /// ASCII PLY with a `face` element.
-    Ply,
-    /// Binary STL.
-    Stl,
-}
-
-impl MeshFormat {
-    /// The format for a path's extension (`.obj`, `.ply`, `.stl`, any case).
-    ///
-    /// # Errors
-    /// [`Error::InvalidParameter`] named `mesh` for another extension.
-    pub fn from_path(path: &Path) -> Result<Self> {
-        let ext = path
-            .extension()
-            .and_then(|e| e.to_str())
-            .map(str::to_ascii_lowercase);
-        match ext.as_deref() {
-            Some("obj") => Ok(MeshFormat::Obj),
-            Some("ply") => Ok(MeshFormat::Ply),
-            Some("stl") => Ok(MeshFormat::Stl),
-            _ => Err(Error::InvalidParameter {
-                name: "mesh",
-                value: path.display().to_string(),
-                reason: "the mesh file must end in .obj, .ply or .stl".into(),
-            }),
-        }
-    }
 }
 
 impl TubeMesh {
@@ -143,95 +107,6 @@ impl TubeMesh {
         let [a, b, c] = self.triangles[i].map(|k| self.vertices[k as usize]);
         normalize(&cross(&sub(&b, &a), &sub(&c, &a))).unwrap_or([0.0; 3])
     }
-
-    /// Writes the mesh in `format`.
-    ///
-    /// # Errors
-    /// Any error of `w`.
-    pub fn write(&self, w: &mut dyn Write, format: MeshFormat, comment: &str) -> io::Result<()> {
-        match format {
-            MeshFormat::Obj => self.write_obj(w, comment),
-            MeshFormat::Ply => self.write_ply(w, comment),
-            MeshFormat::Stl => self.write_stl(w, comment),
-        }
-    }
-
-    /// Writes Wavefront OBJ: `v x y z` lines, then `f a b c` with 1-based indices.
-    ///
-    /// # Errors
-    /// Any error of `w`.
-    pub fn write_obj(&self, w: &mut dyn Write, comment: &str) -> io::Result<()> {
-        for line in comment.lines() {
-            writeln!(w, "# {line}")?;
-        }
-        for [x, y, z] in &self.vertices {
-            writeln!(w, "v {x:?} {y:?} {z:?}")?;
-        }
-        for [a, b, c] in &self.triangles {
-            writeln!(w, "f {} {} {}", a + 1, b + 1, c + 1)?;
-        }
-        Ok(())
-    }
-
-    /// Writes ASCII PLY: `double x y z` vertices and a `face` element with
-    /// `property list uchar int vertex_indices`.
-    ///
-    /// # Errors
-    /// Any error of `w`.
-    pub fn write_ply(&self, w: &mut dyn Write, comment: &str) -> io::Result<()> {
-        writeln!(w, "ply\nformat ascii 1.0")?;
-        for line in comment.lines() {
-            writeln!(w, "comment {line}")?;
-        }
-        writeln!(
-            w,
-            "element vertex {}\nproperty double x\nproperty double y\nproperty double z",
-            self.vertices.len()
-        )?;
-        writeln!(
-            w,
-            "element face {}\nproperty list uchar int vertex_indices\nend_header",
-            self.triangles.len()
-        )?;
-        for [x, y, z] in &self.vertices {
-            writeln!(w, "{x:?} {y:?} {z:?}")?;
-        }
-        for [a, b, c] in &self.triangles {
-            writeln!(w, "3 {a} {b} {c}")?;
-        }
-        Ok(())
-    }
-
-    /// Writes binary STL: an 80-byte header (the start of `comment`, zero padded), the
-    /// little-endian `u32` triangle count, then per triangle its unit normal and three
-    /// vertices as `f32` and a zero `u16` attribute (50 bytes).
-    ///
-    /// # Errors
-    /// Any error of `w`; [`io::ErrorKind::InvalidInput`] for more than `u32::MAX` triangles.
-    pub fn write_stl(&self, w: &mut dyn Write, comment: &str) -> io::Result<()> {
-        let mut header = [0u8; 80];
-        // "solid" at the start would make some readers take the file for ASCII STL.
-        let text = format!("binary STL: {comment}");
-        let bytes = text.as_bytes();
-        let n = bytes.len().min(80);
-        header[..n].copy_from_slice(&bytes[..n]);
-        w.write_all(&header)?;
-        let count = u32::try_from(self.triangles.len())
-            .map_err(|_| io::Error::new(io::ErrorKind::InvalidInput, "too many triangles"))?;
-        w.write_all(&count.to_le_bytes())?;
-        for (i, tri) in self.triangles.iter().enumerate() {
-            let mut rec = Vec::with_capacity(50);
-            let normal = self.triangle_normal(i);
-            for p in std::iter::once(normal).chain(tri.iter().map(|&k| self.vertices[k as usize])) {
-                for c in p {
-                    rec.extend_from_slice(&(c as f32).to_le_bytes());
-                }
-            }
-            rec.extend_from_slice(&0u16.to_le_bytes());
-            w.write_all(&rec)?;
-        }
-        Ok(())
-    }
 }
 
 #[cfg(test)]
@@ -280,25 +155,15 @@ mod tests {
     }
 
     #[test]
-    fn open_tube_is_capped_and_stl_has_fifty_bytes_a_triangle() {
+    fn open_tube_is_capped() {
         let pts: Vec<Point<3>> = (0..20).map(|i| [i as Real, 0.0, 0.0]).collect();
         let spine = fit(&pts, &FitParams::default()).unwrap().curve;
         let m = TubeMesh::new(&spine, 1.0, 10, 8).unwrap();
         assert_eq!(m.vertices.len(), 82);
         assert_eq!(m.triangles.len(), 2 * 9 * 8 + 2 * 8);
-        let mut b = Vec::new();
-        m.write_stl(&mut b, "test").unwrap();
-        assert_eq!(b.len(), 84 + 50 * m.triangles.len());
-        assert_eq!(
-            u32::from_le_bytes(b[80..84].try_into().unwrap()) as usize,
-            m.triangles.len()
-        );
-        let mut o = Vec::new();
-        m.write_obj(&mut o, "x").unwrap();
-        let text = String::from_utf8(o).unwrap();
-        assert_eq!(text.lines().filter(|l| l.starts_with("f ")).count(), 160);
+        // Each cap is a fan around the spine's end point.
+        assert_eq!(m.vertices[80], spine.evaluate(spine.domain().0));
+        assert!(m.triangles[144..].iter().all(|t| t[0] >= 80));
         assert!(TubeMesh::new(&spine, 1.0, 10, 2).is_err());
-        assert!(MeshFormat::from_path(Path::new("a.STL")).is_ok());
-        assert!(MeshFormat::from_path(Path::new("a.off")).is_err());
     }
 }
