@@ -13,7 +13,7 @@
 //! | `pipe(points, normals=None, radius=None, seed=0)` → `Pipe` | [`cloudcurve::pipe::reconstruct_pipe`] |
 //! | `generate(shape, n, seed, ...)` → `Synthetic` | [`cloudcurve::generate`] |
 //! | `Curve` (evaluate, derivative, sample, project) | [`cloudcurve::bspline::BSpline`] |
-//! | `Reconstruction.to_json()`, `Pipe.to_json()` | [`cloudcurve::io::result_json`], [`cloudcurve::pipe::Pipe::to_json`] |
+//! | `Reconstruction.to_json()`, `Pipe.to_json()` | [`cloudcurve::io::result_json`], [`cloudcurve::io::pipe_json`] |
 
 pub mod convert;
 pub mod curve;

@@ -4,6 +4,7 @@ use crate::convert::{cloud3, json_to_py, points_array, reals_array};
 use crate::curve::Curve;
 use crate::errors::library_error;
 use crate::reconstruction::{AnyRec, PyReconstruction};
+use cloudcurve::io::pipe_json;
 use cloudcurve::pipe::{reconstruct_pipe, Pipe, PipeParams};
 use numpy::{PyArray1, PyArrayMethods};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
@@ -29,7 +30,7 @@ impl PyPipe {
     /// The part `key` of the result document.
     fn part<'py>(&self, py: Python<'py>, key: &str) -> PyResult<Bound<'py, PyAny>> {
         let summary = self.summary.get_or_init(|| {
-            let mut doc = self.pipe.to_json(false);
+            let mut doc = pipe_json::to_json(&self.pipe, false);
             let mut keep = serde_json::Map::new();
             for k in ["radius", "surface_error", "parameters", "diagnostics"] {
                 if let Some(v) = doc.get_mut(k) {
@@ -203,10 +204,10 @@ impl PyPipe {
     ///     Add ``"timings_ms"`` (the output then differs between runs).
     #[pyo3(signature = (timings = false))]
     fn to_json(&self, timings: bool) -> PyResult<String> {
-        let mut text = serde_json::to_string_pretty(&self.pipe.to_json(timings))
+        let mut out = Vec::new();
+        pipe_json::write_json(&self.pipe, timings, &mut out)
             .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
-        text.push('\n');
-        Ok(text)
+        String::from_utf8(out).map_err(|e| PyRuntimeError::new_err(e.to_string()))
     }
 
     /// A one-line summary: radius, spine, surface error.

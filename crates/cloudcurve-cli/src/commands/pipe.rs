@@ -34,9 +34,9 @@ pub fn run(a: &PipeArgs) -> Result<()> {
 
     // Render every output in memory first, so that a failure leaves no output at all.
     let mut outputs: Vec<(PathBuf, Vec<u8>)> = Vec::new();
-    let mut text = serde_json::to_string_pretty(&pipe.to_json(a.timings))?;
-    text.push('\n');
-    outputs.push((a.output.clone(), text.into_bytes()));
+    let mut json = Vec::new();
+    io::pipe_json::write_json(&pipe, a.timings, &mut json)?;
+    outputs.push((a.output.clone(), json));
     if let Some(path) = &a.svg {
         let svg = pipe.figure_svg(&format!("pipe surface: {}", a.input.display()));
         outputs.push((path.clone(), svg.into_bytes()));

@@ -148,7 +148,8 @@ pub struct Criterion {
     pub passed: bool,
 }
 
-/// What [`reconstruct_pipe`] produced.
+/// What [`reconstruct_pipe`] produced. Its JSON document is written by `io::pipe_json`
+/// (feature `io`), its mesh files by `io::MeshFormat`.
 #[derive(Debug, Clone)]
 pub struct Pipe {
     /// The radius with its uncertainty.
@@ -503,96 +504,6 @@ impl Pipe {
             .with_curve(&self.spine.samples)
             .with_closed(self.spine.closed);
         crate::plot::render_svg(&fig)
-    }
-}
-
-#[cfg(feature = "io")]
-impl Pipe {
-    /// The result as a `cloudcurve-result` JSON object (DESIGN §3): the fields of
-    /// [`crate::io::result_json::to_json`] for the spine, with `curve` and `samples` moved
-    /// under `"spine"`, plus `"kind": "pipe"`, `"radius"`, `"surface_error"`,
-    /// `parameters.pipe` and `diagnostics.pipe`. Deterministic, like the reconstruction
-    /// result; wall times only with `timings`.
-    pub fn to_json(&self, timings: bool) -> serde_json::Value {
-        use serde_json::{json, Map, Value};
-        let base = crate::io::result_json::to_json(&self.spine, timings);
-        let Value::Object(base) = base else {
-            return base;
-        };
-        let finite = |x: Real| if x.is_finite() { json!(x) } else { Value::Null };
-        let mut out = Map::new();
-        let mut curve = Value::Null;
-        let mut samples = Value::Null;
-        for (k, v) in base {
-            match k.as_str() {
-                "curve" => curve = v,
-                "samples" => samples = v,
-                "closed" => {
-                    out.insert(k, v);
-                    out.insert("kind".into(), json!("pipe"));
-                    out.insert(
-                        "radius".into(),
-                        json!({
-                            "value": self.radius.value,
-                            "uncertainty": finite(self.radius.uncertainty),
-                            "method": self.radius.method,
-                            "local_estimate": finite(self.radius.local_estimate),
-                            "local_spread": finite(self.radius.local_spread),
-                            "local_patches": self.radius.local_patches,
-                            "points_used": self.radius.points_used,
-                        }),
-                    );
-                    out.insert("spine".into(), Value::Null);
-                    out.insert(
-                        "surface_error".into(),
-                        json!({
-                            "mean": self.surface_error.mean,
-                            "rms": self.surface_error.rms,
-                            "max": self.surface_error.max,
-                            "percentiles": self.surface_error.percentiles.iter()
-                                .map(|(p, v)| json!({"p": p, "value": v}))
-                                .collect::<Vec<_>>(),
-                            "relative_to_radius": {
-                                "mean": self.surface_error.mean / self.radius.value,
-                                "rms": self.surface_error.rms / self.radius.value,
-                                "max": self.surface_error.max / self.radius.value,
-                            },
-                        }),
-                    );
-                }
-                _ => {
-                    out.insert(k, v);
-                }
-            }
-        }
-        out.insert(
-            "spine".into(),
-            json!({ "length": self.spine_length(), "curve": curve, "samples": samples }),
-        );
-        if let Some(Value::Object(p)) = out.get_mut("parameters") {
-            p.insert(
-                "pipe".into(),
-                json!({
-                    "radius_given": self.radius.method == RadiusMethod::Given,
-                    "rounds": self.rounds,
-                    "patch_neighbours": radius::PATCH_NEIGHBOURS,
-                    "normal_neighbours": normals::NORMAL_NEIGHBOURS,
-                }),
-            );
-        }
-        if let Some(Value::Object(d)) = out.get_mut("diagnostics") {
-            d.insert(
-                "pipe".into(),
-                json!({
-                    "normals_estimated": self.normals_estimated,
-                    "normals_flipped": self.normals_flipped,
-                    "criteria": self.criteria,
-                    "refinement": self.refinement,
-                    "pipeline_control_points": self.pipeline_control_points,
-                }),
-            );
-        }
-        Value::Object(out)
     }
 }
 

@@ -158,7 +158,10 @@ fn same_input_and_seed_give_the_same_pipe() {
     let s = pipe_surface(Shape3::Trefoil, 1500, 0.3, 0.02, true, 4).unwrap();
     let a = reconstruct_pipe(&s.points, s.normals.as_deref(), &PipeParams::default()).unwrap();
     let b = reconstruct_pipe(&s.points, s.normals.as_deref(), &PipeParams::default()).unwrap();
-    assert_eq!(a.to_json(false), b.to_json(false));
+    assert_eq!(
+        crate::io::pipe_json::to_json(&a, false),
+        crate::io::pipe_json::to_json(&b, false)
+    );
 }
 
 #[test]
