@@ -133,6 +133,38 @@ impl PipeParams {
     }
 }
 
+/// Which side of its threshold a [`Criterion`]'s value must lie on; serialised as `"min"` or
+/// `"max"`.
+// The same type as the coming `crate::error::Bound`: once that exists, this definition and
+// its impl give way to `pub use crate::error::Bound;`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Bound {
+    /// The value must be at least the threshold.
+    Min,
+    /// The value must be at most the threshold.
+    Max,
+}
+
+impl Bound {
+    /// Whether `value` meets `threshold` on this side (false for NaN).
+    pub fn passes(self, value: Real, threshold: Real) -> bool {
+        match self {
+            Bound::Min => value >= threshold,
+            Bound::Max => value <= threshold,
+        }
+    }
+
+    /// How a failing value compares with the threshold: `"<"` for [`Bound::Min`], `">"` for
+    /// [`Bound::Max`].
+    pub fn failing_sign(self) -> &'static str {
+        match self {
+            Bound::Min => "<",
+            Bound::Max => ">",
+        }
+    }
+}
+
 /// One measured test of "is this a pipe?", as reported in the diagnostics.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Criterion {
@@ -142,8 +174,9 @@ pub struct Criterion {
     pub value: Real,
     /// Threshold.
     pub threshold: Real,
-    /// `"min"` (value must be ≥ threshold) or `"max"` (≤).
-    pub kind: &'static str,
+    /// [`Bound::Min`] (value must be ≥ threshold, `"min"` in the JSON) or [`Bound::Max`]
+    /// (≤, `"max"`).
+    pub kind: Bound,
     /// Whether it passed.
     pub passed: bool,
 }
@@ -194,30 +227,28 @@ fn check(
     Err(Error::NotAPipe {
         criterion: c.name,
         value: c.value,
-        comparison: if c.kind == "min" { "<" } else { ">" },
+        comparison: c.kind.failing_sign(),
         threshold: c.threshold,
         reason: reason(),
     })
 }
 
-fn min_criterion(name: &'static str, value: Real, threshold: Real) -> Criterion {
+fn criterion(name: &'static str, value: Real, kind: Bound, threshold: Real) -> Criterion {
     Criterion {
         name,
         value,
         threshold,
-        kind: "min",
-        passed: value >= threshold,
+        kind,
+        passed: kind.passes(value, threshold),
     }
 }
 
+fn min_criterion(name: &'static str, value: Real, threshold: Real) -> Criterion {
+    criterion(name, value, Bound::Min, threshold)
+}
+
 fn max_criterion(name: &'static str, value: Real, threshold: Real) -> Criterion {
-    Criterion {
-        name,
-        value,
-        threshold,
-        kind: "max",
-        passed: value <= threshold,
-    }
+    criterion(name, value, Bound::Max, threshold)
 }
 
 /// `λ₂/λ₁` of `Σ vᵢ vᵢᵀ` (sign-free).
