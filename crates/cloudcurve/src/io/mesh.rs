@@ -8,7 +8,7 @@
 use std::io::{self, Write};
 use std::path::Path;
 
-use super::write::{comment_lines, obj_vertices, ply_vertex_header, ply_vertices};
+use super::write::{comment_lines, ply_vertex_header, vertex_lines};
 use crate::error::{Error, Result};
 use crate::pipe::TubeMesh;
 
@@ -66,7 +66,7 @@ impl MeshFormat {
 /// Any error of `w`.
 pub fn write_mesh_obj(w: &mut dyn Write, mesh: &TubeMesh, comment: &str) -> io::Result<()> {
     comment_lines(w, "#", comment)?;
-    obj_vertices(w, &mesh.vertices)?;
+    vertex_lines(w, "v ", &mesh.vertices)?;
     for [a, b, c] in &mesh.triangles {
         writeln!(w, "f {} {} {}", a + 1, b + 1, c + 1)?;
     }
@@ -86,7 +86,7 @@ pub fn write_mesh_ply(w: &mut dyn Write, mesh: &TubeMesh, comment: &str) -> io::
         "element face {}\nproperty list uchar int vertex_indices\nend_header",
         mesh.triangles.len()
     )?;
-    ply_vertices(w, &mesh.vertices)?;
+    vertex_lines(w, "", &mesh.vertices)?;
     for [a, b, c] in &mesh.triangles {
         writeln!(w, "3 {a} {b} {c}")?;
     }

@@ -42,26 +42,16 @@ pub(super) fn ply_vertex_header(
     )
 }
 
-/// One `x y z` line a point (`z = 0` for 2D): the body of a PLY `vertex` element.
-pub(super) fn ply_vertices<const D: usize>(
+/// One `PREFIXx y z` line a point (`z = 0` for 2D): PLY `vertex` rows with an empty
+/// prefix, OBJ `v` lines with `"v "`.
+pub(super) fn vertex_lines<const D: usize>(
     w: &mut dyn Write,
+    prefix: &str,
     points: &[Point<D>],
 ) -> io::Result<()> {
     for p in points {
         let [x, y, z] = xyz(p);
-        writeln!(w, "{x:?} {y:?} {z:?}")?;
-    }
-    Ok(())
-}
-
-/// One OBJ `v x y z` line a point (`z = 0` for 2D).
-pub(super) fn obj_vertices<const D: usize>(
-    w: &mut dyn Write,
-    points: &[Point<D>],
-) -> io::Result<()> {
-    for p in points {
-        let [x, y, z] = xyz(p);
-        writeln!(w, "v {x:?} {y:?} {z:?}")?;
+        writeln!(w, "{prefix}{x:?} {y:?} {z:?}")?;
     }
     Ok(())
 }
@@ -111,7 +101,7 @@ pub fn write_points_ply<const D: usize>(
     const { assert_2d_or_3d::<D>() };
     ply_vertex_header(w, points.len(), comment)?;
     writeln!(w, "end_header")?;
-    ply_vertices(w, points)
+    vertex_lines(w, "", points)
 }
 
 /// Writes a polyline as ASCII PLY: the vertices, then an `edge` element with `int vertex1`
@@ -135,7 +125,7 @@ pub fn write_polyline_ply<const D: usize>(
         w,
         "element edge {count}\nproperty int vertex1\nproperty int vertex2\nend_header"
     )?;
-    ply_vertices(w, points)?;
+    vertex_lines(w, "", points)?;
     for (a, b) in edges(points.len(), closed) {
         writeln!(w, "{a} {b}")?;
     }
@@ -158,7 +148,7 @@ pub fn write_polyline_obj<const D: usize>(
 ) -> io::Result<()> {
     const { assert_2d_or_3d::<D>() };
     comment_lines(w, "#", comment)?;
-    obj_vertices(w, points)?;
+    vertex_lines(w, "v ", points)?;
     if points.len() >= 2 {
         w.write_all(b"l")?;
         for i in 1..=points.len() {
