@@ -4,8 +4,8 @@ use super::{about_input, cad_description, cad_formats, push_cad_outputs, write_f
 use crate::args::PipeArgs;
 use crate::resolve::{mesh_segments, pipe_params, read_options};
 use anyhow::{bail, Result};
-use cloudcurve::io;
-use cloudcurve::pipe::{reconstruct_pipe, MeshFormat};
+use cloudcurve::io::{self, MeshFormat};
+use cloudcurve::pipe::reconstruct_pipe;
 use std::path::PathBuf;
 
 /// Runs the command.
@@ -33,9 +33,9 @@ pub fn run(a: &PipeArgs) -> Result<()> {
 
     // Render every output in memory first, so that a failure leaves no output at all.
     let mut outputs: Vec<(PathBuf, Vec<u8>)> = Vec::new();
-    let mut text = serde_json::to_string_pretty(&pipe.to_json(a.timings))?;
-    text.push('\n');
-    outputs.push((a.output.clone(), text.into_bytes()));
+    let mut json = Vec::new();
+    io::pipe_json::write_json(&pipe, a.timings, &mut json)?;
+    outputs.push((a.output.clone(), json));
     if let Some(path) = &a.svg {
         let svg = pipe.figure_svg(&format!("pipe surface: {}", a.input.display()));
         outputs.push((path.clone(), svg.into_bytes()));
@@ -51,7 +51,7 @@ pub fn run(a: &PipeArgs) -> Result<()> {
         );
         for (path, format) in &meshes {
             let mut b = Vec::new();
-            mesh.write(&mut b, *format, &comment)?;
+            format.write(&mut b, &mesh, &comment)?;
             outputs.push((path.clone(), b));
         }
     }

@@ -35,7 +35,7 @@ struct Curve<'a, const D: usize> {
 }
 
 /// The input index of each thin point: the kept subset's members, written without copying.
-struct Indices<'a>(&'a Subset);
+pub(crate) struct Indices<'a>(pub(crate) &'a Subset);
 
 impl Serialize for Indices<'_> {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
@@ -50,7 +50,7 @@ impl Serialize for Indices<'_> {
 /// The `parameters` object: the cloud's and the curve's resolved parameters in one object,
 /// keys in the order of version 1 of the format.
 #[derive(Serialize)]
-struct Parameters<'a> {
+pub(crate) struct Parameters<'a> {
     #[serde(flatten)]
     thin: &'a crate::mls::thinning::ResolvedThinParams,
     h: Real,
@@ -69,7 +69,7 @@ struct Parameters<'a> {
 }
 
 impl<'a> Parameters<'a> {
-    fn new(cloud: &'a CloudParams, curve: &CurveParams) -> Self {
+    pub(crate) fn new(cloud: &'a CloudParams, curve: &CurveParams) -> Self {
         Parameters {
             thin: &cloud.thin,
             h: cloud.h,

@@ -1,4 +1,5 @@
-//! Writers for points and polylines: XYZ, ASCII PLY, OBJ and CSV.
+//! Writers for points and polylines: XYZ, ASCII PLY, OBJ and CSV (and the lines the mesh
+//! writers share with them).
 //!
 //! Numbers are written with Rust's shortest round-trip formatting (`{:?}` of `f64`: `0.1`,
 //! `1.0`, `1e-17`), so reading a written file gives back the same bits. Each writer takes
@@ -20,7 +21,7 @@ fn xyz<const D: usize>(p: &Point<D>) -> [Real; 3] {
 }
 
 /// One `PREFIX line` per line of `comment`; nothing for an empty comment.
-fn comment_lines(w: &mut dyn Write, prefix: &str, comment: &str) -> io::Result<()> {
+pub(super) fn comment_lines(w: &mut dyn Write, prefix: &str, comment: &str) -> io::Result<()> {
     for line in comment.lines() {
         writeln!(w, "{prefix} {line}")?;
     }
@@ -28,7 +29,11 @@ fn comment_lines(w: &mut dyn Write, prefix: &str, comment: &str) -> io::Result<(
 }
 
 /// The PLY header up to and including the vertex properties.
-fn ply_vertex_header(w: &mut dyn Write, vertices: usize, comment: &str) -> io::Result<()> {
+pub(super) fn ply_vertex_header(
+    w: &mut dyn Write,
+    vertices: usize,
+    comment: &str,
+) -> io::Result<()> {
     writeln!(w, "ply\nformat ascii 1.0")?;
     comment_lines(w, "comment", comment)?;
     writeln!(
@@ -37,10 +42,16 @@ fn ply_vertex_header(w: &mut dyn Write, vertices: usize, comment: &str) -> io::R
     )
 }
 
-fn ply_vertices<const D: usize>(w: &mut dyn Write, points: &[Point<D>]) -> io::Result<()> {
+/// One `PREFIXx y z` line a point (`z = 0` for 2D): PLY `vertex` rows with an empty
+/// prefix, OBJ `v` lines with `"v "`.
+pub(super) fn vertex_lines<const D: usize>(
+    w: &mut dyn Write,
+    prefix: &str,
+    points: &[Point<D>],
+) -> io::Result<()> {
     for p in points {
         let [x, y, z] = xyz(p);
-        writeln!(w, "{x:?} {y:?} {z:?}")?;
+        writeln!(w, "{prefix}{x:?} {y:?} {z:?}")?;
     }
     Ok(())
 }
@@ -90,7 +101,7 @@ pub fn write_points_ply<const D: usize>(
     const { assert_2d_or_3d::<D>() };
     ply_vertex_header(w, points.len(), comment)?;
     writeln!(w, "end_header")?;
-    ply_vertices(w, points)
+    vertex_lines(w, "", points)
 }
 
 /// Writes a polyline as ASCII PLY: the vertices, then an `edge` element with `int vertex1`
@@ -114,7 +125,7 @@ pub fn write_polyline_ply<const D: usize>(
         w,
         "element edge {count}\nproperty int vertex1\nproperty int vertex2\nend_header"
     )?;
-    ply_vertices(w, points)?;
+    vertex_lines(w, "", points)?;
     for (a, b) in edges(points.len(), closed) {
         writeln!(w, "{a} {b}")?;
     }
@@ -137,10 +148,7 @@ pub fn write_polyline_obj<const D: usize>(
 ) -> io::Result<()> {
     const { assert_2d_or_3d::<D>() };
     comment_lines(w, "#", comment)?;
-    for p in points {
-        let [x, y, z] = xyz(p);
-        writeln!(w, "v {x:?} {y:?} {z:?}")?;
-    }
+    vertex_lines(w, "v ", points)?;
     if points.len() >= 2 {
         w.write_all(b"l")?;
         for i in 1..=points.len() {

@@ -47,10 +47,10 @@ pub mod tube_mesh;
 
 pub use frames::{rotation_minimising_frames, Frame, Frames};
 pub use radius::{RadiusEstimate, RadiusMethod};
-pub use tube_mesh::{MeshFormat, TubeMesh};
+pub use tube_mesh::TubeMesh;
 
-use crate::error::{Bound, Error, Result};
-use crate::linalg::symmetric_eigen;
+use crate::error::{Error, Result};
+use crate::linalg::{centroid, covariance, principal_axes, symmetric_eigen};
 use crate::metrics::{distance_summary, Distances};
 use crate::neighbours::NeighbourIndex;
 use crate::ordering::Ordering;
@@ -140,6 +140,8 @@ impl PipeParams {
     }
 }
 
+pub use crate::error::Bound;
+
 /// One measured test of "is this a pipe?", as reported in the diagnostics.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Criterion {
@@ -149,13 +151,15 @@ pub struct Criterion {
     pub value: Real,
     /// Threshold.
     pub threshold: Real,
-    /// Which side of the threshold the value must stay on (`"min"`: ≥, `"max"`: ≤, in JSON).
+    /// [`Bound::Min`] (value must be ≥ threshold, `"min"` in the JSON) or [`Bound::Max`]
+    /// (≤, `"max"`).
     pub kind: Bound,
     /// Whether it passed.
     pub passed: bool,
 }
 
-/// What [`reconstruct_pipe`] produced.
+/// What [`reconstruct_pipe`] produced. Its JSON document is written by `io::pipe_json`
+/// (feature `io`), its mesh files by `io::MeshFormat`.
 #[derive(Debug, Clone)]
 pub struct Pipe {
     /// The radius with its uncertainty.
@@ -207,37 +211,27 @@ fn check(
     })
 }
 
-fn min_criterion(name: &'static str, value: Real, threshold: Real) -> Criterion {
+fn criterion(name: &'static str, value: Real, kind: Bound, threshold: Real) -> Criterion {
     Criterion {
         name,
         value,
         threshold,
-        kind: Bound::Min,
-        passed: Bound::Min.passes(value, threshold),
+        kind,
+        passed: kind.passes(value, threshold),
     }
 }
 
+fn min_criterion(name: &'static str, value: Real, threshold: Real) -> Criterion {
+    criterion(name, value, Bound::Min, threshold)
+}
+
 fn max_criterion(name: &'static str, value: Real, threshold: Real) -> Criterion {
-    Criterion {
-        name,
-        value,
-        threshold,
-        kind: Bound::Max,
-        passed: Bound::Max.passes(value, threshold),
-    }
+    criterion(name, value, Bound::Max, threshold)
 }
 
 /// `λ₂/λ₁` of `Σ vᵢ vᵢᵀ` (sign-free).
 fn tensor_spread(vectors: &[Point<3>]) -> Real {
-    let mut m = [[0.0; 3]; 3];
-    for v in vectors {
-        for a in 0..3 {
-            for b in a..3 {
-                m[a][b] += v[a] * v[b];
-            }
-        }
-    }
-    let e = symmetric_eigen(&m);
+    let e = principal_axes(vectors.iter().copied(), &[0.0; 3]);
     if e.values[0] > 0.0 {
         e.values[1].max(0.0) / e.values[0]
     } else {
@@ -247,22 +241,9 @@ fn tensor_spread(vectors: &[Point<3>]) -> Real {
 
 /// `√λ₁` of the covariance of `points`.
 fn principal_std(points: &[Point<3>]) -> Real {
-    let n = points.len().max(1) as Real;
-    let mut mean = [0.0; 3];
-    for p in points {
-        for a in 0..3 {
-            mean[a] += p[a] / n;
-        }
-    }
-    let mut m = [[0.0; 3]; 3];
-    for p in points {
-        for a in 0..3 {
-            for b in a..3 {
-                m[a][b] += (p[a] - mean[a]) * (p[b] - mean[b]) / n;
-            }
-        }
-    }
-    symmetric_eigen(&m).values[0].max(0.0).sqrt()
+    let mean = centroid(points.iter().copied());
+    let cov = covariance(points.iter().copied(), &mean);
+    symmetric_eigen(&cov).values[0].max(0.0).sqrt()
 }
 
 /// Reconstructs a pipe surface from points on it, with or without normals (paper §6).
@@ -546,96 +527,6 @@ impl Pipe {
             .with_curve(&self.spine.curve.samples)
             .with_closed(self.spine.curve.closed);
         crate::plot::render_svg(&fig)
-    }
-}
-
-#[cfg(feature = "io")]
-impl Pipe {
-    /// The result as a `cloudcurve-result` JSON object (docs/METHOD.md §4.4): the fields of
-    /// [`crate::io::result_json::to_json`] for the spine, with `curve` and `samples` moved
-    /// under `"spine"`, plus `"kind": "pipe"`, `"radius"`, `"surface_error"`,
-    /// `parameters.pipe` and `diagnostics.pipe`. Deterministic, like the reconstruction
-    /// result; wall times only with `timings`.
-    pub fn to_json(&self, timings: bool) -> serde_json::Value {
-        use serde_json::{json, Map, Value};
-        let base = crate::io::result_json::to_json(&self.spine, timings);
-        let Value::Object(base) = base else {
-            return base;
-        };
-        let finite = |x: Real| if x.is_finite() { json!(x) } else { Value::Null };
-        let mut out = Map::new();
-        let mut curve = Value::Null;
-        let mut samples = Value::Null;
-        for (k, v) in base {
-            match k.as_str() {
-                "curve" => curve = v,
-                "samples" => samples = v,
-                "closed" => {
-                    out.insert(k, v);
-                    out.insert("kind".into(), json!("pipe"));
-                    out.insert(
-                        "radius".into(),
-                        json!({
-                            "value": self.radius.value,
-                            "uncertainty": finite(self.radius.uncertainty),
-                            "method": self.radius.method,
-                            "local_estimate": finite(self.radius.local_estimate),
-                            "local_spread": finite(self.radius.local_spread),
-                            "local_patches": self.radius.local_patches,
-                            "points_used": self.radius.points_used,
-                        }),
-                    );
-                    out.insert("spine".into(), Value::Null);
-                    out.insert(
-                        "surface_error".into(),
-                        json!({
-                            "mean": self.surface_error.mean,
-                            "rms": self.surface_error.rms,
-                            "max": self.surface_error.max,
-                            "percentiles": self.surface_error.percentiles.iter()
-                                .map(|(p, v)| json!({"p": p, "value": v}))
-                                .collect::<Vec<_>>(),
-                            "relative_to_radius": {
-                                "mean": self.surface_error.mean / self.radius.value,
-                                "rms": self.surface_error.rms / self.radius.value,
-                                "max": self.surface_error.max / self.radius.value,
-                            },
-                        }),
-                    );
-                }
-                _ => {
-                    out.insert(k, v);
-                }
-            }
-        }
-        out.insert(
-            "spine".into(),
-            json!({ "length": self.spine_length(), "curve": curve, "samples": samples }),
-        );
-        if let Some(Value::Object(p)) = out.get_mut("parameters") {
-            p.insert(
-                "pipe".into(),
-                json!({
-                    "radius_given": self.radius.method == RadiusMethod::Given,
-                    "rounds": self.rounds,
-                    "patch_neighbours": radius::PATCH_NEIGHBOURS,
-                    "normal_neighbours": normals::NORMAL_NEIGHBOURS,
-                }),
-            );
-        }
-        if let Some(Value::Object(d)) = out.get_mut("diagnostics") {
-            d.insert(
-                "pipe".into(),
-                json!({
-                    "normals_estimated": self.normals_estimated,
-                    "normals_flipped": self.normals_flipped,
-                    "criteria": self.criteria,
-                    "refinement": self.refinement,
-                    "pipeline_control_points": self.pipeline_control_points,
-                }),
-            );
-        }
-        Value::Object(out)
     }
 }
 

@@ -6,9 +6,10 @@
 //! every normal line of a pipe meets the spine, at distance `r` from its surface point.
 
 use crate::bspline::{BSpline, Projector};
-use crate::linalg::symmetric_eigen;
+use crate::linalg::{centroid, covariance, symmetric_eigen};
 use crate::neighbours::NeighbourIndex;
 use crate::point::{dot, sub, Point, Real};
+use crate::stats::median_mean;
 use rayon::prelude::*;
 use serde::Serialize;
 
@@ -73,20 +74,10 @@ pub struct LocalRadius {
 /// The per-patch radius of the normal lines of `nb` (indices into `points`/`inward`), and the
 /// patch's `λ₃/λ₂`.
 fn patch_radius(points: &[Point<3>], inward: &[Point<3>], nb: &[usize]) -> (Option<Real>, Real) {
-    let k = nb.len() as Real;
-    let mut m = [[0.0; 3]; 3];
-    let (mut pbar, mut nbar) = ([0.0; 3], [0.0; 3]);
-    for &j in nb {
-        let n = &inward[j];
-        for a in 0..3 {
-            for b in a..3 {
-                m[a][b] += n[a] * n[b] / k;
-            }
-            pbar[a] += points[j][a] / k;
-            nbar[a] += n[a] / k;
-        }
-    }
-    let eig = symmetric_eigen(&m);
+    let normals = || nb.iter().map(|&j| inward[j]);
+    let pbar = centroid(nb.iter().map(|&j| points[j]));
+    let nbar = centroid(normals());
+    let eig = symmetric_eigen(&covariance(normals(), &[0.0; 3]));
     let cyl = if eig.values[1] > 0.0 {
         (eig.values[2].max(0.0) / eig.values[1]).min(1.0)
     } else {
@@ -144,29 +135,14 @@ pub fn local_radius(
         .collect();
     let estimates: Vec<Real> = results.iter().filter_map(|r| r.0).collect();
     let cyls: Vec<Real> = results.iter().map(|r| r.1).collect();
-    let median = median(&estimates);
+    let median = median_mean(&estimates);
     let dev: Vec<Real> = estimates.iter().map(|r| (r - median).abs()).collect();
     LocalRadius {
         median,
-        spread: 1.4826 * self::median(&dev),
+        spread: 1.4826 * median_mean(&dev),
         estimates,
-        cylindricity: self::median(&cyls),
+        cylindricity: median_mean(&cyls),
         patches: centres.len(),
-    }
-}
-
-/// Median (mean of the two middle values for an even count); `NaN` for an empty slice.
-pub(crate) fn median(values: &[Real]) -> Real {
-    if values.is_empty() {
-        return Real::NAN;
-    }
-    let mut v = values.to_vec();
-    v.sort_by(|a, b| a.total_cmp(b));
-    let n = v.len();
-    if n % 2 == 1 {
-        v[n / 2]
-    } else {
-        0.5 * (v[n / 2 - 1] + v[n / 2])
     }
 }
 
@@ -261,12 +237,5 @@ mod tests {
         assert_eq!((r, n), (2.0, 2));
         assert!((se - 1.0).abs() < 1e-12);
         assert!(spine_radius(&[]).0.is_nan());
-    }
-
-    #[test]
-    fn median_of_even_and_odd_counts() {
-        assert_eq!(median(&[3.0, 1.0, 2.0]), 2.0);
-        assert_eq!(median(&[4.0, 1.0, 2.0, 3.0]), 2.5);
-        assert!(median(&[]).is_nan());
     }
 }
