@@ -244,16 +244,7 @@ pub fn roughness<const D: usize>(pts: &[Point<D>], closed: bool) -> Real {
             .iter()
             .fold([0.0; D], |a, p| add(&a, p))
             .map(|c| c / 5.0);
-        let mut cov = [[0.0; D]; D];
-        for p in &win {
-            let v = sub(p, &mean);
-            for a in 0..D {
-                for b in 0..D {
-                    cov[a][b] += v[a] * v[b];
-                }
-            }
-        }
-        let e = crate::linalg::symmetric_eigen(&cov);
+        let e = crate::linalg::principal_axes(win.iter().copied(), &mean);
         let mut ata = [[0.0; 3]; 3];
         let mut atb = [0.0; 3];
         for p in &win {

@@ -1,6 +1,7 @@
 //! The `cloudcurve-result` JSON document (docs/METHOD.md §4.2).
 
-use crate::point::{Point, Real};
+use super::json_parts::{Curve, Points};
+use crate::point::Real;
 use crate::reconstruct::{CloudParams, CurveParams, Reconstruction};
 use crate::subset::Subset;
 use serde::ser::{SerializeSeq, Serializer};
@@ -9,30 +10,6 @@ use serde_json::{json, Value};
 
 /// Version of the result format.
 pub const RESULT_VERSION: u32 = 1;
-
-/// A list of points serialised as arrays of numbers, straight from the slice.
-struct Points<'a, const D: usize>(&'a [Point<D>]);
-
-impl<const D: usize> Serialize for Points<'_, D> {
-    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        let mut seq = s.serialize_seq(Some(self.0.len()))?;
-        for p in self.0 {
-            seq.serialize_element(&p[..])?;
-        }
-        seq.end()
-    }
-}
-
-#[derive(Serialize)]
-struct Curve<'a, const D: usize> {
-    #[serde(rename = "type")]
-    kind: &'static str,
-    degree: usize,
-    periodic: bool,
-    domain: [Real; 2],
-    knots: &'a [Real],
-    control_points: Points<'a, D>,
-}
 
 /// The input index of each thin point: the kept subset's members, written without copying.
 pub(crate) struct Indices<'a>(pub(crate) &'a Subset);
@@ -160,7 +137,6 @@ pub fn parameters<const D: usize>(rec: &Reconstruction<D>) -> Value {
 
 fn document<const D: usize>(rec: &Reconstruction<D>, timings: bool) -> Document<'_, D> {
     let curve = rec.bspline();
-    let (u0, u1) = curve.domain();
     let (cloud, one) = (&rec.cloud, &rec.curve);
     Document {
         format: "cloudcurve-result",
@@ -168,14 +144,7 @@ fn document<const D: usize>(rec: &Reconstruction<D>, timings: bool) -> Document<
         dimension: D,
         input_points: cloud.input_points,
         closed: one.closed,
-        curve: Curve {
-            kind: "bspline",
-            degree: curve.degree(),
-            periodic: curve.is_closed(),
-            domain: [u0, u1],
-            knots: curve.knots(),
-            control_points: Points(curve.control_points()),
-        },
+        curve: Curve::of(curve),
         samples: Points(&one.samples),
         ordered_points: Points(&one.ordering.points),
         ordered_indices: &one.ordering.indices,

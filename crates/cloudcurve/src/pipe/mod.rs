@@ -96,6 +96,7 @@ pub const MAX_SURFACE_RMS: Real = 0.25;
 
 /// Parameters of [`reconstruct_pipe`].
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct PipeParams {
     /// The radius; `None` (default) estimates it ([`RadiusMethod::NormalLinesThenSpineDistance`]).
     pub radius: Option<Real>,
@@ -136,6 +137,11 @@ impl PipeParams {
     /// Sets [`PipeParams::rounds`].
     pub fn with_rounds(mut self, rounds: usize) -> Self {
         self.rounds = rounds;
+        self
+    }
+    /// Sets [`PipeParams::spine`].
+    pub fn with_spine(mut self, spine: ReconstructParams) -> Self {
+        self.spine = spine;
         self
     }
 }
