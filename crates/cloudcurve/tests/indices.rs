@@ -78,29 +78,30 @@ fn with_outliers<const D: usize>(mut syn: Synthetic<D>, fraction: Real) -> Synth
     syn
 }
 
+/// Reconstructs a generated cloud with every parameter automatic and checks its indices
+/// against the true centre curve.
+fn reconstruct_and_check<const D: usize>(syn: &Synthetic<D>) -> Reconstruction<D> {
+    let rec = reconstruct(&syn.points, &ReconstructParams::default()).unwrap();
+    check_indices(
+        &syn.points,
+        &rec,
+        centre_distance(syn),
+        syn.max_half_thickness,
+    );
+    rec
+}
+
 #[test]
 fn indices_name_input_points_with_outliers() {
     // The case of the report: a sine with 5 % outliers, whose indices used to point a median
     // of 17 half-thicknesses away.
     let p = GenerateParams::new().with_points(4000).with_seed(3);
     let syn = with_outliers(curve2(Shape2::Sine, &p).unwrap(), 0.05);
-    let rec = reconstruct(&syn.points, &ReconstructParams::default()).unwrap();
+    let rec = reconstruct_and_check(&syn);
     assert!(!rec.cloud.outliers.rejected.is_empty());
-    check_indices(
-        &syn.points,
-        &rec,
-        centre_distance(&syn),
-        syn.max_half_thickness,
-    );
     let syn = with_outliers(tube3(Shape3::Helix, &p).unwrap(), 0.03);
-    let rec = reconstruct(&syn.points, &ReconstructParams::default()).unwrap();
+    let rec = reconstruct_and_check(&syn);
     assert!(!rec.cloud.outliers.rejected.is_empty());
-    check_indices(
-        &syn.points,
-        &rec,
-        centre_distance(&syn),
-        syn.max_half_thickness,
-    );
 }
 
 #[test]
@@ -140,14 +141,8 @@ fn indices_name_input_points_beyond_the_working_subset() {
     // the subset, every other point follows.
     let p = GenerateParams::new().with_points(30_000).with_seed(9);
     let syn = with_outliers(curve2(Shape2::Spiral, &p).unwrap(), 0.02);
-    let rec = reconstruct(&syn.points, &ReconstructParams::default()).unwrap();
+    let rec = reconstruct_and_check(&syn);
     assert!(!rec.cloud.thinning.work.is_all());
-    check_indices(
-        &syn.points,
-        &rec,
-        centre_distance(&syn),
-        syn.max_half_thickness,
-    );
 }
 
 #[test]
@@ -157,11 +152,5 @@ fn indices_name_input_points_beyond_the_ordering_subsample() {
         .with_points(ORDER_POINTS + 20_000)
         .with_seed(4);
     let syn = with_outliers(curve2(Shape2::Sine, &p).unwrap(), 0.01);
-    let rec = reconstruct(&syn.points, &ReconstructParams::default()).unwrap();
-    check_indices(
-        &syn.points,
-        &rec,
-        centre_distance(&syn),
-        syn.max_half_thickness,
-    );
+    reconstruct_and_check(&syn);
 }

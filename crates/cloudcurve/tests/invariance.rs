@@ -21,17 +21,17 @@ fn cloud(shape: Shape2) -> (Vec<Point<2>>, f64) {
 
 /// Reconstructs `pts` transformed by `f`, maps the curve back with `back`, and returns the
 /// Hausdorff distance to the untransformed reconstruction, in units of the half-thickness.
-fn deviation(
-    pts: &[Point<2>],
+fn deviation<const D: usize>(
+    pts: &[Point<D>],
     r: f64,
-    f: impl Fn(&Point<2>) -> Point<2>,
-    back: impl Fn(&Point<2>) -> Point<2>,
+    f: impl Fn(&Point<D>) -> Point<D>,
+    back: impl Fn(&Point<D>) -> Point<D>,
 ) -> f64 {
     let base = reconstruct(pts, &ReconstructParams::default()).unwrap();
-    let moved: Vec<Point<2>> = pts.iter().map(&f).collect();
+    let moved: Vec<Point<D>> = pts.iter().map(&f).collect();
     let rec = reconstruct(&moved, &ReconstructParams::default()).unwrap();
     assert_eq!(rec.curve.closed, base.curve.closed);
-    let samples: Vec<Point<2>> = rec.curve.samples.iter().map(&back).collect();
+    let samples: Vec<Point<D>> = rec.curve.samples.iter().map(&back).collect();
     compare_polylines(
         &samples,
         rec.curve.closed,
@@ -117,7 +117,7 @@ fn shuffling_the_points_gives_the_same_curve() {
 }
 
 mod three_d {
-    use super::{TOL, TOL_SHUFFLE};
+    use super::{deviation, TOL, TOL_SHUFFLE};
     use cloudcurve::generate::{tube3, GenerateParams, Shape3, Thickness};
     use cloudcurve::metrics::compare_polylines;
     use cloudcurve::reconstruct::{reconstruct, ReconstructParams};
@@ -165,28 +165,6 @@ mod three_d {
 
     fn transpose(m: &[[f64; 3]; 3]) -> [[f64; 3]; 3] {
         std::array::from_fn(|r| std::array::from_fn(|c| m[c][r]))
-    }
-
-    fn deviation(
-        pts: &[Point<3>],
-        r: f64,
-        f: impl Fn(&Point<3>) -> Point<3>,
-        back: impl Fn(&Point<3>) -> Point<3>,
-    ) -> f64 {
-        let base = reconstruct(pts, &ReconstructParams::default()).unwrap();
-        let moved: Vec<Point<3>> = pts.iter().map(&f).collect();
-        let rec = reconstruct(&moved, &ReconstructParams::default()).unwrap();
-        assert_eq!(rec.curve.closed, base.curve.closed);
-        let samples: Vec<Point<3>> = rec.curve.samples.iter().map(&back).collect();
-        compare_polylines(
-            &samples,
-            rec.curve.closed,
-            &base.curve.samples,
-            base.curve.closed,
-            r,
-        )
-        .hausdorff
-            / r
     }
 
     #[test]
