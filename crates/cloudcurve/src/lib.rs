@@ -91,6 +91,7 @@ pub mod bspline;
 pub mod emst;
 pub mod error;
 pub mod generate;
+pub mod graph;
 #[cfg(feature = "io")]
 pub mod io;
 pub mod linalg;

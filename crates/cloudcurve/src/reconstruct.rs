@@ -482,7 +482,9 @@ pub fn validate<const D: usize>(points: &[Point<D>], params: &ReconstructParams)
 }
 
 /// The cloud translated to its bounding-box centre, and that centre (added back at the end).
-fn local_frame<const D: usize>(points: &[Point<D>]) -> Result<(Point<D>, Vec<Point<D>>)> {
+pub(crate) fn local_frame<const D: usize>(
+    points: &[Point<D>],
+) -> Result<(Point<D>, Vec<Point<D>>)> {
     let bbox = Aabb::of(points).ok_or(Error::TooFewPoints {
         stage: "reconstruction",
         needed: 3,
@@ -678,7 +680,7 @@ pub fn fit_curve<const D: usize>(
 impl<const D: usize> CurveResult<D> {
     /// Translates every point of the curve result (ordered and fit points, samples, control
     /// points) by `by`.
-    fn move_by(&mut self, by: &Point<D>) -> Result<()> {
+    pub(crate) fn move_by(&mut self, by: &Point<D>) -> Result<()> {
         translate(&mut self.samples, by);
         translate(&mut self.ordering.points, by);
         translate(&mut self.ordering.fit_points, by);
