@@ -638,11 +638,22 @@ pub fn fit_curve<const D: usize>(
     ordering: Ordering<D>,
     params: &ReconstructParams,
 ) -> Result<CurveResult<D>> {
+    fit_curve_of(cloud, ordering, params, cloud.thinning.points.len())
+}
+
+/// [`fit_curve`] for a curve that holds `thin_points` of the thin cloud (one of several
+/// curves of a network: the averaging behind each fit point is that curve's own).
+pub(crate) fn fit_curve_of<const D: usize>(
+    cloud: &CloudResult<D>,
+    ordering: Ordering<D>,
+    params: &ReconstructParams,
+    thin_points: usize,
+) -> Result<CurveResult<D>> {
     let thinning = &cloud.thinning;
     let closed = params.closed.unwrap_or(ordering.closed);
     // The thin cloud's residual, discounted for the averaging behind each fit point: about
     // the first ten thin points of a fit point share their waviness, the rest average it out.
-    let per_fit_point = thinning.points.len() as Real / ordering.fit_points.len().max(1) as Real;
+    let per_fit_point = thin_points as Real / ordering.fit_points.len().max(1) as Real;
     let averaging = (SHARED_WAVINESS / per_fit_point).sqrt().min(1.0);
     let residual = roughness(&ordering.fit_points, closed)
         .max(averaging * thinning.passes.last().map_or(0.0, |p| p.median_error));

@@ -26,7 +26,7 @@ pub use components::components;
 pub use delaunay_kruskal::delaunay_kruskal;
 
 use crate::point::{Point, Real};
-use union_find::UnionFind;
+pub(crate) use union_find::UnionFind;
 
 /// One tree edge between points `a < b`, with its Euclidean length.
 #[derive(Debug, Clone, Copy, PartialEq)]

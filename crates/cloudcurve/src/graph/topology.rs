@@ -1,12 +1,16 @@
 //! Parts, branches, node pairing and the per-curve fits of [`super::reconstruct_graph`].
 
+use super::skeleton::Skeleton;
 use super::{CurveEnd, Graph, GraphCurve, GraphParams, Node, NodeKind};
-use crate::emst::components;
+use crate::emst::{components, UnionFind};
 use crate::error::Result;
 use crate::metrics::PolylineIndex;
-use crate::point::{add, Point, Real};
+use crate::linalg::principal_axes;
+use crate::ordering::Ordering;
+use crate::point::{add, dist, dot, normalize, sub, Point, Real};
 use crate::reconstruct::{
-    fit_curve, local_frame, order_curve, thin_cloud, CloudResult, ORDER_POINTS,
+    fit_curve_of, local_frame, order_curve, thin_cloud, CloudResult, ReconstructParams,
+    ORDER_POINTS,
 };
 use crate::stats::median_or;
 use crate::subset::{working_subset, Subset};
@@ -40,25 +44,18 @@ pub(super) fn run<const D: usize>(
             noise.extend(walk.iter().map(|i| cloud.kept.parent(i) as u32));
             continue;
         }
-        let ordering = order_curve(&cloud, &walk, rp)?;
-        let curve = fit_curve(&cloud, ordering, rp)?;
-        let index = curves.len();
-        if !curve.closed {
-            let s = &curve.samples;
-            for (at, end) in [(s[0], CurveEnd::Start), (s[s.len() - 1], CurveEnd::End)] {
-                nodes.push(Node {
-                    position: at,
-                    kind: NodeKind::End,
-                    curves: vec![(index, end)],
-                });
-            }
+        let found = part_curves(&cloud, &walk, params)?;
+        let base = curves.len();
+        for mut c in found.curves {
+            c.part = part_count;
+            curves.push(c);
         }
-        curves.push(GraphCurve {
-            half_thickness: Vec::new(),
-            point_indices: walk.iter().map(|i| cloud.kept.parent(i) as u32).collect(),
-            part: part_count,
-            curve,
-        });
+        for mut n in found.nodes {
+            for (ci, _) in n.curves.iter_mut() {
+                *ci += base;
+            }
+            nodes.push(n);
+        }
         part_count += 1;
     }
     noise.sort_unstable();
@@ -137,4 +134,648 @@ fn half_thickness<const D: usize>(
         c.half_thickness = out;
     }
     let _ = cloud;
+}
+
+/// The curves and nodes of one part.
+struct PartCurves<const D: usize> {
+    curves: Vec<GraphCurve<D>>,
+    nodes: Vec<Node<D>>,
+}
+
+/// A branch of the skeleton: a path of nodes between two special nodes (degree ≠ 2), or a
+/// cycle of degree-2 nodes.
+#[derive(Debug, Clone)]
+struct Branch {
+    /// Skeleton nodes along the branch, ends included (a cycle repeats no node).
+    path: Vec<u32>,
+    /// Whether it is a cycle without special nodes.
+    cycle: bool,
+}
+
+/// An arm of a junction group: a branch and which of its ends touches the group.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct Arm {
+    branch: usize,
+    /// `true`: the branch's first node touches the group; `false`: its last.
+    at_start: bool,
+}
+
+/// The curves of one part (a subset `walk` of the thin cloud).
+fn part_curves<const D: usize>(
+    cloud: &CloudResult<D>,
+    walk: &Subset,
+    params: &GraphParams,
+) -> Result<PartCurves<D>> {
+    let h = cloud.params.h;
+    let thin = &cloud.thinning.points;
+    let pts = walk.gather(thin);
+    let rho = 0.5 * h;
+    let mut skel = Skeleton::build(&pts, rho, 1.5 * h, 8.0 * h)?;
+    let spur = (params.spur_factor * cloud.thinning.half_thickness).max(2.0 * h);
+    prune_spurs(&mut skel, spur);
+    let special = skel.adjacency.iter().any(|a| a.len() > 2);
+    let mut rp = params.reconstruct.clone();
+    rp.closed = None;
+    rp.component = None;
+    if !special {
+        // One simple curve: the paper's walk, as `reconstruct` orders it.
+        let ordering = order_curve(cloud, walk, &rp)?;
+        let curve = fit_curve_of(cloud, ordering, &rp, thin.len())?;
+        let mut nodes = Vec::new();
+        if !curve.closed {
+            let s = &curve.samples;
+            for (at, end) in [(s[0], CurveEnd::Start), (s[s.len() - 1], CurveEnd::End)] {
+                nodes.push(Node {
+                    position: at,
+                    kind: NodeKind::End,
+                    curves: vec![(0, end)],
+                });
+            }
+        }
+        return Ok(PartCurves {
+            curves: vec![GraphCurve {
+                half_thickness: Vec::new(),
+                point_indices: walk.iter().map(|i| cloud.kept.parent(i) as u32).collect(),
+                part: 0,
+                curve,
+            }],
+            nodes,
+        });
+    }
+    network_curves(cloud, walk, &pts, &skel, params, &rp)
+}
+
+/// Removes, repeatedly, the branches that run from a free end to a node of degree ≥ 3 and are
+/// shorter than `spur`.
+fn prune_spurs<const D: usize>(skel: &mut Skeleton<D>, spur: Real) {
+    loop {
+        let mut removed = false;
+        for b in branches(skel) {
+            if b.cycle || b.path.len() < 2 {
+                continue;
+            }
+            let first = b.path[0] as usize;
+            let last = b.path[b.path.len() - 1] as usize;
+            let (deg_a, deg_b) = (skel.adjacency[first].len(), skel.adjacency[last].len());
+            let leaf_to_junction = (deg_a == 1 && deg_b > 2) || (deg_b == 1 && deg_a > 2);
+            if !leaf_to_junction || path_length(skel, &b.path) >= spur {
+                continue;
+            }
+            // Cut the branch off at its junction end.
+            let path: Vec<u32> = if deg_a == 1 {
+                b.path.clone()
+            } else {
+                b.path.iter().rev().copied().collect()
+            };
+            for w in path.windows(2) {
+                let (u, v) = (w[0] as usize, w[1] as usize);
+                skel.adjacency[u].retain(|&x| x as usize != v);
+                skel.adjacency[v].retain(|&x| x as usize != u);
+            }
+            removed = true;
+        }
+        if !removed {
+            return;
+        }
+    }
+}
+
+fn path_length<const D: usize>(skel: &Skeleton<D>, path: &[u32]) -> Real {
+    path.windows(2)
+        .map(|w| dist(&skel.positions[w[0] as usize], &skel.positions[w[1] as usize]))
+        .sum()
+}
+
+/// The branches of the skeleton (nodes without edges are ignored).
+fn branches<const D: usize>(skel: &Skeleton<D>) -> Vec<Branch> {
+    let m = skel.len();
+    let deg = |i: usize| skel.adjacency[i].len();
+    let mut used = std::collections::HashSet::new();
+    let key = |a: u32, b: u32| (a.min(b), a.max(b));
+    let mut out = Vec::new();
+    for s in 0..m {
+        if deg(s) == 0 || deg(s) == 2 {
+            continue;
+        }
+        for &first in &skel.adjacency[s] {
+            if used.contains(&key(s as u32, first)) {
+                continue;
+            }
+            let mut path = vec![s as u32];
+            let (mut prev, mut cur) = (s as u32, first);
+            used.insert(key(prev, cur));
+            loop {
+                path.push(cur);
+                if deg(cur as usize) != 2 {
+                    break;
+                }
+                let next = skel.adjacency[cur as usize]
+                    .iter()
+                    .copied()
+                    .find(|&x| x != prev)
+                    .unwrap_or(prev);
+                if used.contains(&key(cur, next)) {
+                    break;
+                }
+                used.insert(key(cur, next));
+                prev = cur;
+                cur = next;
+            }
+            out.push(Branch { path, cycle: false });
+        }
+    }
+    // Cycles of degree-2 nodes.
+    for s in 0..m {
+        if deg(s) != 2 || skel.adjacency[s].iter().any(|&x| used.contains(&key(s as u32, x))) {
+            continue;
+        }
+        let mut path = vec![s as u32];
+        let (mut prev, mut cur) = (s as u32, skel.adjacency[s][0]);
+        used.insert(key(prev, cur));
+        while cur as usize != s {
+            path.push(cur);
+            let next = skel.adjacency[cur as usize]
+                .iter()
+                .copied()
+                .find(|&x| x != prev)
+                .unwrap_or(prev);
+            used.insert(key(cur, next));
+            prev = cur;
+            cur = next;
+        }
+        out.push(Branch { path, cycle: true });
+    }
+    out
+}
+
+/// A node of the network built from the skeleton: a free end or a junction group.
+#[derive(Debug, Clone)]
+struct Group<const D: usize> {
+    /// Skeleton nodes of the group.
+    nodes: Vec<u32>,
+    /// Branches leaving it.
+    arms: Vec<Arm>,
+    position: Point<D>,
+    /// Arms paired as one curve passing through: indices into `arms`.
+    pairs: Vec<(usize, usize)>,
+}
+
+/// The curves of a part whose skeleton has junctions.
+fn network_curves<const D: usize>(
+    cloud: &CloudResult<D>,
+    walk: &Subset,
+    pts: &[Point<D>],
+    skel: &Skeleton<D>,
+    params: &GraphParams,
+    rp: &ReconstructParams,
+) -> Result<PartCurves<D>> {
+    let h = cloud.params.h;
+    let merge = 2.0 * h;
+    let all = branches(skel);
+    // Junction groups: special nodes of degree ≥ 3 joined by branches shorter than `merge`.
+    let m = skel.len();
+    let mut group_of = vec![u32::MAX; m];
+    let mut sets = UnionFind::new(m);
+    for b in &all {
+        let (a, z) = (b.path[0] as usize, b.path[b.path.len() - 1] as usize);
+        if !b.cycle
+            && skel.adjacency[a].len() > 2
+            && skel.adjacency[z].len() > 2
+            && path_length(skel, &b.path) < merge
+        {
+            sets.union(a as u32, z as u32);
+        }
+    }
+    let mut groups: Vec<Group<D>> = Vec::new();
+    let mut internal = vec![false; all.len()];
+    for (bi, b) in all.iter().enumerate() {
+        if b.cycle {
+            continue;
+        }
+        let (a, z) = (b.path[0] as usize, b.path[b.path.len() - 1] as usize);
+        if skel.adjacency[a].len() > 2
+            && skel.adjacency[z].len() > 2
+            && sets.find(a as u32) == sets.find(z as u32)
+            && path_length(skel, &b.path) < merge
+        {
+            internal[bi] = true;
+        }
+    }
+    for i in 0..m {
+        if skel.adjacency[i].len() > 2 {
+            let root = sets.find(i as u32) as usize;
+            if group_of[root] == u32::MAX {
+                group_of[root] = groups.len() as u32;
+                groups.push(Group {
+                    nodes: Vec::new(),
+                    arms: Vec::new(),
+                    position: [0.0; D],
+                    pairs: Vec::new(),
+                });
+            }
+            group_of[i] = group_of[root];
+            groups[group_of[root] as usize].nodes.push(i as u32);
+        }
+    }
+    for (bi, b) in all.iter().enumerate() {
+        if b.cycle || internal[bi] {
+            continue;
+        }
+        let (a, z) = (b.path[0] as usize, b.path[b.path.len() - 1] as usize);
+        if group_of[a] != u32::MAX {
+            groups[group_of[a] as usize].arms.push(Arm { branch: bi, at_start: true });
+        }
+        if group_of[z] != u32::MAX {
+            groups[group_of[z] as usize].arms.push(Arm { branch: bi, at_start: false });
+        }
+    }
+    // Positions and pairing.
+    let cos_max = params.max_turn_degrees.to_radians().cos();
+    for g in groups.iter_mut() {
+        let centre = mean_of(g.nodes.iter().map(|&i| skel.positions[i as usize]));
+        let lines: Vec<(Point<D>, Point<D>)> = g
+            .arms
+            .iter()
+            .map(|arm| arm_line(skel, &all[arm.branch], arm.at_start, h))
+            .collect();
+        g.position = meeting_point(&lines).unwrap_or(centre);
+        if dist(&g.position, &centre) > merge {
+            g.position = centre;
+        }
+        // Outward directions from the node.
+        let dirs: Vec<Point<D>> = lines
+            .iter()
+            .map(|(c, d)| {
+                let out = sub(c, &g.position);
+                if dot(&out, d) >= 0.0 {
+                    *d
+                } else {
+                    d.map(|x| -x)
+                }
+            })
+            .collect();
+        let mut cands: Vec<(Real, usize, usize)> = Vec::new();
+        for i in 0..dirs.len() {
+            for j in i + 1..dirs.len() {
+                // Continuing from arm i into arm j turns by the angle between −dᵢ and dⱼ.
+                let c = -dot(&dirs[i], &dirs[j]);
+                if c >= cos_max {
+                    cands.push((c, i, j));
+                }
+            }
+        }
+        cands.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)).then(a.2.cmp(&b.2)));
+        let mut taken = vec![false; dirs.len()];
+        for (_, i, j) in cands {
+            if !taken[i] && !taken[j] {
+                taken[i] = true;
+                taken[j] = true;
+                g.pairs.push((i, j));
+            }
+        }
+    }
+    // Chains of branches: from every free end or unpaired arm, then the remaining cycles.
+    let arm_group = |bi: usize, at_start: bool| -> Option<(usize, usize)> {
+        let b = &all[bi];
+        let node = if at_start { b.path[0] } else { b.path[b.path.len() - 1] } as usize;
+        let g = group_of[node];
+        (g != u32::MAX).then(|| {
+            let g = g as usize;
+            let k = groups[g]
+                .arms
+                .iter()
+                .position(|a| a.branch == bi && a.at_start == at_start)
+                .expect("arm of its group");
+            (g, k)
+        })
+    };
+    let partner = |g: usize, k: usize| -> Option<Arm> {
+        groups[g].pairs.iter().find_map(|&(i, j)| {
+            if i == k {
+                Some(groups[g].arms[j])
+            } else if j == k {
+                Some(groups[g].arms[i])
+            } else {
+                None
+            }
+        })
+    };
+    let mut done = vec![false; all.len()];
+    for (bi, b) in all.iter().enumerate() {
+        if b.cycle || internal[bi] {
+            done[bi] = true;
+        }
+    }
+    // One chain: a list of (branch, forward) and the groups passed, ends included.
+    struct Chain {
+        steps: Vec<(usize, bool)>,
+        start_group: Option<usize>,
+        end_group: Option<usize>,
+        through: Vec<usize>,
+        closed: bool,
+    }
+    let mut chains: Vec<Chain> = Vec::new();
+    let follow = |bi: usize, forward: bool, done: &mut Vec<bool>| -> Chain {
+        let start_group = arm_group(bi, forward).map(|(g, _)| g);
+        let mut steps = Vec::new();
+        let mut through = Vec::new();
+        let (mut cur, mut fwd) = (bi, forward);
+        loop {
+            done[cur] = true;
+            steps.push((cur, fwd));
+            // The far end of this branch.
+            let Some((g, k)) = arm_group(cur, !fwd) else {
+                return Chain { steps, start_group, end_group: None, through, closed: false };
+            };
+            match partner(g, k) {
+                Some(next) if !done[next.branch] => {
+                    through.push(g);
+                    cur = next.branch;
+                    fwd = next.at_start;
+                }
+                Some(next) if next.branch == bi && next.at_start == forward => {
+                    through.push(g);
+                    return Chain { steps, start_group: None, end_group: None, through, closed: true };
+                }
+                _ => {
+                    return Chain { steps, start_group, end_group: Some(g), through, closed: false };
+                }
+            }
+        }
+    };
+    for bi in 0..all.len() {
+        if done[bi] {
+            continue;
+        }
+        // Start at an end that is free or at an unpaired arm.
+        let starts_here = |at_start: bool| match arm_group(bi, at_start) {
+            None => true,
+            Some((g, k)) => partner(g, k).is_none(),
+        };
+        if starts_here(true) {
+            chains.push(follow(bi, true, &mut done));
+        } else if starts_here(false) {
+            chains.push(follow(bi, false, &mut done));
+        }
+    }
+    for bi in 0..all.len() {
+        if !done[bi] {
+            chains.push(follow(bi, true, &mut done));
+        }
+    }
+    // Plain cycles (no special node): closed curves.
+    let cycles: Vec<usize> = (0..all.len()).filter(|&bi| all[bi].cycle).collect();
+
+    // Fit every chain.
+    let mut curves = Vec::new();
+    let mut nodes: Vec<Node<D>> = groups
+        .iter()
+        .map(|g| Node {
+            position: g.position,
+            kind: if g.arms.len() >= 4 && 2 * g.pairs.len() == g.arms.len() {
+                NodeKind::Crossing
+            } else {
+                NodeKind::Junction
+            },
+            curves: Vec::new(),
+        })
+        .collect();
+    let keep_off = 1.5 * h;
+    for chain in &chains {
+        // Skeleton nodes along the chain, without the group nodes and those within
+        // `keep_off` of a group's position; group positions in their place.
+        let mut fit: Vec<Point<D>> = Vec::new();
+        let mut seeds: Vec<u32> = Vec::new();
+        let push_group = |g: usize, fit: &mut Vec<Point<D>>| fit.push(groups[g].position);
+        if let Some(g) = chain.start_group {
+            push_group(g, &mut fit);
+        }
+        for (si, &(bi, fwd)) in chain.steps.iter().enumerate() {
+            let path: Vec<u32> = if fwd {
+                all[bi].path.clone()
+            } else {
+                all[bi].path.iter().rev().copied().collect()
+            };
+            let near_group = |p: &Point<D>| {
+                groups.iter().any(|g| dist(&g.position, p) < keep_off)
+            };
+            for &u in &path {
+                let u = u as usize;
+                if group_of[u] != u32::MAX || near_group(&skel.positions[u]) {
+                    continue;
+                }
+                fit.push(skel.positions[u]);
+                seeds.push(skel.members[u][0]);
+            }
+            if si + 1 < chain.steps.len() || chain.closed {
+                // Passing through the group at the far end of this branch.
+                let far = path[path.len() - 1] as usize;
+                if group_of[far] != u32::MAX {
+                    push_group(group_of[far] as usize, &mut fit);
+                }
+            }
+        }
+        if let Some(g) = chain.end_group {
+            push_group(g, &mut fit);
+        }
+        if chain.closed && fit.len() > 1 && dist(&fit[0], &fit[fit.len() - 1]) < 1e-12 {
+            fit.pop();
+        }
+        if fit.len() < 2 {
+            continue;
+        }
+        let ordering = Ordering {
+            points: seeds.iter().map(|&i| pts[i as usize]).collect(),
+            indices: seeds
+                .iter()
+                .map(|&i| cloud.kept.parent(walk.parent(i as usize)) as u32)
+                .collect(),
+            fit_points: fit,
+            fit_noise: 0.0,
+            closed: chain.closed,
+            start: seeds
+                .first()
+                .map_or(0, |&i| cloud.kept.parent(walk.parent(i as usize))),
+            unvisited: 0,
+        };
+        let thin_in_chain: usize = chain
+            .steps
+            .iter()
+            .flat_map(|&(bi, _)| all[bi].path.iter())
+            .map(|&u| skel.members[u as usize].len())
+            .sum();
+        let curve = fit_curve_of(cloud, ordering, rp, thin_in_chain.max(1))?;
+        let ci = curves.len();
+        let (first, last) = (curve.samples[0], curve.samples[curve.samples.len() - 1]);
+        if !chain.closed {
+            match chain.start_group {
+                Some(g) => nodes[g].curves.push((ci, CurveEnd::Start)),
+                None => nodes.push(Node {
+                    position: first,
+                    kind: NodeKind::End,
+                    curves: vec![(ci, CurveEnd::Start)],
+                }),
+            }
+            match chain.end_group {
+                Some(g) => nodes[g].curves.push((ci, CurveEnd::End)),
+                None => nodes.push(Node {
+                    position: last,
+                    kind: NodeKind::End,
+                    curves: vec![(ci, CurveEnd::End)],
+                }),
+            }
+        }
+        for &g in &chain.through {
+            nodes[g].curves.push((ci, CurveEnd::Through));
+        }
+        curves.push(GraphCurve {
+            curve,
+            half_thickness: Vec::new(),
+            point_indices: Vec::new(),
+            part: 0,
+        });
+    }
+    for &bi in &cycles {
+        let path = &all[bi].path;
+        let fit: Vec<Point<D>> = path.iter().map(|&u| skel.positions[u as usize]).collect();
+        let seeds: Vec<u32> = path.iter().map(|&u| skel.members[u as usize][0]).collect();
+        let ordering = Ordering {
+            points: seeds.iter().map(|&i| pts[i as usize]).collect(),
+            indices: seeds
+                .iter()
+                .map(|&i| cloud.kept.parent(walk.parent(i as usize)) as u32)
+                .collect(),
+            fit_points: fit,
+            fit_noise: 0.0,
+            closed: true,
+            start: seeds
+                .first()
+                .map_or(0, |&i| cloud.kept.parent(walk.parent(i as usize))),
+            unvisited: 0,
+        };
+        let thin_in: usize = path.iter().map(|&u| skel.members[u as usize].len()).sum();
+        let curve = fit_curve_of(cloud, ordering, rp, thin_in.max(1))?;
+        curves.push(GraphCurve {
+            curve,
+            half_thickness: Vec::new(),
+            point_indices: Vec::new(),
+            part: 0,
+        });
+    }
+    assign_points(cloud, walk, pts, &mut curves);
+    nodes.retain(|n| !n.curves.is_empty());
+    Ok(PartCurves { curves, nodes })
+}
+
+/// Each thin point of the part goes to the curve whose samples pass nearest.
+fn assign_points<const D: usize>(
+    cloud: &CloudResult<D>,
+    walk: &Subset,
+    pts: &[Point<D>],
+    curves: &mut [GraphCurve<D>],
+) {
+    let indexes: Vec<PolylineIndex<D>> = curves
+        .iter()
+        .map(|c| PolylineIndex::new(&c.curve.samples, false))
+        .collect();
+    let mut lists: Vec<Vec<u32>> = vec![Vec::new(); curves.len()];
+    for (k, p) in pts.iter().enumerate() {
+        let best = indexes
+            .iter()
+            .enumerate()
+            .map(|(ci, ix)| (ix.distance(p), ci))
+            .min_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        if let Some((_, ci)) = best {
+            lists[ci].push(cloud.kept.parent(walk.parent(k)) as u32);
+        }
+    }
+    for (c, mut l) in curves.iter_mut().zip(lists) {
+        l.sort_unstable();
+        c.point_indices = l;
+    }
+}
+
+fn mean_of<const D: usize>(points: impl Iterator<Item = Point<D>>) -> Point<D> {
+    let mut c = [0.0; D];
+    let mut n: Real = 0.0;
+    for p in points {
+        for k in 0..D {
+            c[k] += p[k];
+        }
+        n += 1.0;
+    }
+    c.map(|x| x / n.max(1.0))
+}
+
+/// The line of an arm near its junction: through the centroid of the branch's skeleton nodes
+/// at arc length `[h, 4h]` from the junction end (or of all of them for a short branch),
+/// along their principal axis.
+fn arm_line<const D: usize>(
+    skel: &Skeleton<D>,
+    b: &Branch,
+    at_start: bool,
+    h: Real,
+) -> (Point<D>, Point<D>) {
+    let path: Vec<u32> = if at_start {
+        b.path.clone()
+    } else {
+        b.path.iter().rev().copied().collect()
+    };
+    let mut s = 0.0;
+    let mut chosen = Vec::new();
+    for w in 0..path.len() {
+        if w > 0 {
+            s += dist(
+                &skel.positions[path[w - 1] as usize],
+                &skel.positions[path[w] as usize],
+            );
+        }
+        if s >= h && s <= 4.0 * h {
+            chosen.push(skel.positions[path[w] as usize]);
+        }
+    }
+    if chosen.len() < 2 {
+        chosen = path.iter().skip(1).map(|&u| skel.positions[u as usize]).collect();
+    }
+    if chosen.len() < 2 {
+        chosen = path.iter().map(|&u| skel.positions[u as usize]).collect();
+    }
+    let c = mean_of(chosen.iter().copied());
+    let axes = principal_axes(chosen.iter().copied(), &c);
+    let d = normalize(&axes.vectors[0]).unwrap_or({
+        let mut e = [0.0; D];
+        e[0] = 1.0;
+        e
+    });
+    (c, d)
+}
+
+/// The point nearest (least squares) to the lines `(point, unit direction)`; `None` when the
+/// lines are (nearly) parallel.
+fn meeting_point<const D: usize>(lines: &[(Point<D>, Point<D>)]) -> Option<Point<D>> {
+    let mut a = [[0.0; D]; D];
+    let mut rhs = [0.0; D];
+    for (c, d) in lines {
+        for i in 0..D {
+            for j in 0..D {
+                let pij = if i == j { 1.0 } else { 0.0 } - d[i] * d[j];
+                a[i][j] += pij;
+                rhs[i] += pij * c[j];
+            }
+        }
+    }
+    // Solve by the eigen decomposition; refuse a near-singular system.
+    let e = crate::linalg::symmetric_eigen(&a);
+    let top = e.values[0].abs();
+    let mut x = [0.0; D];
+    for k in 0..D {
+        if e.values[k].abs() <= 1e-3 * top.max(Real::MIN_POSITIVE) {
+            return None;
+        }
+        let coef = dot(&e.vectors[k], &rhs) / e.values[k];
+        for i in 0..D {
+            x[i] += coef * e.vectors[k][i];
+        }
+    }
+    Some(x)
 }
