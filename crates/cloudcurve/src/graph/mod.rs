@@ -204,3 +204,59 @@ pub fn reconstruct_graph_with<const D: usize>(
     params.validate()?;
     topology::run(points, params, progress)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::generate::{curve2, tube3, GenerateParams, Shape2, Shape3};
+    use crate::point::dist;
+    use crate::reconstruct::reconstruct;
+
+    /// A cloud that is one curve gives one curve, the same as `reconstruct` gives, with its
+    /// two ends as nodes (none when closed).
+    #[test]
+    fn one_curve_is_the_reconstruction() {
+        let p = GenerateParams::new().with_points(2000).with_seed(4);
+        let clouds2: Vec<_> = [Shape2::Spiral, Shape2::Ellipse]
+            .iter()
+            .map(|&s| curve2(s, &p).unwrap())
+            .collect();
+        for syn in &clouds2 {
+            let g = reconstruct_graph(&syn.points, &GraphParams::default()).unwrap();
+            let rec = reconstruct(&syn.points, &ReconstructParams::default()).unwrap();
+            assert_eq!(g.curves.len(), 1);
+            let c = &g.curves[0].curve;
+            assert_eq!(c.closed, rec.curve.closed);
+            assert_eq!(c.samples.len(), rec.curve.samples.len());
+            for (a, b) in c.samples.iter().zip(&rec.curve.samples) {
+                assert!(dist(a, b) <= 1e-9, "{a:?} vs {b:?}");
+            }
+            assert_eq!(g.nodes.len(), if c.closed { 0 } else { 2 });
+            assert!(g.nodes.iter().all(|n| n.kind == NodeKind::End));
+            assert_eq!(g.curves[0].half_thickness.len(), c.samples.len());
+            let r = syn.mean_half_thickness;
+            let mean_ht = g.curves[0].half_thickness.iter().sum::<Real>()
+                / g.curves[0].half_thickness.len() as Real;
+            assert!(
+                (mean_ht - r).abs() < 0.25 * r,
+                "half-thickness {mean_ht} vs {r}"
+            );
+        }
+        let syn = tube3(Shape3::Helix, &p).unwrap();
+        let g = reconstruct_graph(&syn.points, &GraphParams::default()).unwrap();
+        let rec = reconstruct(&syn.points, &ReconstructParams::default()).unwrap();
+        assert_eq!(g.curves.len(), 1);
+        for (a, b) in g.curves[0].curve.samples.iter().zip(&rec.curve.samples) {
+            assert!(dist(a, b) <= 1e-9);
+        }
+    }
+
+    #[test]
+    fn bad_parameters_are_named() {
+        let e = GraphParams::default()
+            .with_max_turn_degrees(120.0)
+            .validate()
+            .unwrap_err();
+        assert!(e.to_string().contains("max-turn"), "{e}");
+    }
+}

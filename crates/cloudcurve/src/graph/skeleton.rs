@@ -176,6 +176,10 @@ mod tests {
             .collect();
         let s = Skeleton::build(&circle, 0.25, 0.75, 2.0).unwrap();
         assert!(s.len() > 20);
-        assert!(s.adjacency.iter().all(|a| a.len() == 2), "{:?}", s.adjacency);
+        assert!(
+            s.adjacency.iter().all(|a| a.len() == 2),
+            "{:?}",
+            s.adjacency
+        );
     }
 }

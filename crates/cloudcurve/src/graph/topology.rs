@@ -4,8 +4,8 @@ use super::skeleton::Skeleton;
 use super::{CurveEnd, Graph, GraphCurve, GraphParams, Node, NodeKind};
 use crate::emst::{components, UnionFind};
 use crate::error::Result;
-use crate::metrics::PolylineIndex;
 use crate::linalg::principal_axes;
+use crate::metrics::PolylineIndex;
 use crate::ordering::Ordering;
 use crate::point::{add, dist, dot, normalize, sub, Point, Real};
 use crate::reconstruct::{
@@ -14,6 +14,7 @@ use crate::reconstruct::{
 };
 use crate::stats::median_or;
 use crate::subset::{working_subset, Subset};
+use rayon::prelude::*;
 
 /// The whole network reconstruction (see the [module docs](super)).
 pub(super) fn run<const D: usize>(
@@ -33,17 +34,21 @@ pub(super) fn run<const D: usize>(
     } else {
         Subset::all(thin.len())
     };
-    let parts = components(&sample.gather(thin), 2.0 * h);
+    let sample_points = sample.gather(thin);
+    let parts = components(&sample_points, 2.0 * h);
     let mut curves: Vec<GraphCurve<D>> = Vec::new();
     let mut nodes: Vec<Node<D>> = Vec::new();
-    let mut noise = Vec::new();
+    // The part of each sample point (`u32::MAX`: a part too small to be a curve).
+    let mut part_of = vec![u32::MAX; sample.len()];
     let mut part_count = 0;
     for part in parts {
-        let walk = sample.compose(&Subset::from_sorted(part, sample.len()));
-        if walk.len() < params.min_part {
-            noise.extend(walk.iter().map(|i| cloud.kept.parent(i) as u32));
+        if part.len() < params.min_part {
             continue;
         }
+        for &k in &part {
+            part_of[k as usize] = part_count as u32;
+        }
+        let walk = sample.compose(&Subset::from_sorted(part, sample.len()));
         let found = part_curves(&cloud, &walk, params)?;
         let base = curves.len();
         for mut c in found.curves {
@@ -58,7 +63,7 @@ pub(super) fn run<const D: usize>(
         }
         part_count += 1;
     }
-    noise.sort_unstable();
+    let noise = assign_points(&cloud, &sample, &sample_points, &part_of, &mut curves)?;
     half_thickness(&cloud, &local, &mut curves);
     progress.finish();
     // Back to the input frame.
@@ -195,7 +200,7 @@ fn part_curves<const D: usize>(
         return Ok(PartCurves {
             curves: vec![GraphCurve {
                 half_thickness: Vec::new(),
-                point_indices: walk.iter().map(|i| cloud.kept.parent(i) as u32).collect(),
+                point_indices: Vec::new(),
                 part: 0,
                 curve,
             }],
@@ -242,7 +247,12 @@ fn prune_spurs<const D: usize>(skel: &mut Skeleton<D>, spur: Real) {
 
 fn path_length<const D: usize>(skel: &Skeleton<D>, path: &[u32]) -> Real {
     path.windows(2)
-        .map(|w| dist(&skel.positions[w[0] as usize], &skel.positions[w[1] as usize]))
+        .map(|w| {
+            dist(
+                &skel.positions[w[0] as usize],
+                &skel.positions[w[1] as usize],
+            )
+        })
         .sum()
 }
 
@@ -286,7 +296,11 @@ fn branches<const D: usize>(skel: &Skeleton<D>) -> Vec<Branch> {
     }
     // Cycles of degree-2 nodes.
     for s in 0..m {
-        if deg(s) != 2 || skel.adjacency[s].iter().any(|&x| used.contains(&key(s as u32, x))) {
+        if deg(s) != 2
+            || skel.adjacency[s]
+                .iter()
+                .any(|&x| used.contains(&key(s as u32, x)))
+        {
             continue;
         }
         let mut path = vec![s as u32];
@@ -383,10 +397,16 @@ fn network_curves<const D: usize>(
         }
         let (a, z) = (b.path[0] as usize, b.path[b.path.len() - 1] as usize);
         if group_of[a] != u32::MAX {
-            groups[group_of[a] as usize].arms.push(Arm { branch: bi, at_start: true });
+            groups[group_of[a] as usize].arms.push(Arm {
+                branch: bi,
+                at_start: true,
+            });
         }
         if group_of[z] != u32::MAX {
-            groups[group_of[z] as usize].arms.push(Arm { branch: bi, at_start: false });
+            groups[group_of[z] as usize].arms.push(Arm {
+                branch: bi,
+                at_start: false,
+            });
         }
     }
     // Positions and pairing.
@@ -437,7 +457,11 @@ fn network_curves<const D: usize>(
     // Chains of branches: from every free end or unpaired arm, then the remaining cycles.
     let arm_group = |bi: usize, at_start: bool| -> Option<(usize, usize)> {
         let b = &all[bi];
-        let node = if at_start { b.path[0] } else { b.path[b.path.len() - 1] } as usize;
+        let node = if at_start {
+            b.path[0]
+        } else {
+            b.path[b.path.len() - 1]
+        } as usize;
         let g = group_of[node];
         (g != u32::MAX).then(|| {
             let g = g as usize;
@@ -485,7 +509,13 @@ fn network_curves<const D: usize>(
             steps.push((cur, fwd));
             // The far end of this branch.
             let Some((g, k)) = arm_group(cur, !fwd) else {
-                return Chain { steps, start_group, end_group: None, through, closed: false };
+                return Chain {
+                    steps,
+                    start_group,
+                    end_group: None,
+                    through,
+                    closed: false,
+                };
             };
             match partner(g, k) {
                 Some(next) if !done[next.branch] => {
@@ -495,10 +525,22 @@ fn network_curves<const D: usize>(
                 }
                 Some(next) if next.branch == bi && next.at_start == forward => {
                     through.push(g);
-                    return Chain { steps, start_group: None, end_group: None, through, closed: true };
+                    return Chain {
+                        steps,
+                        start_group: None,
+                        end_group: None,
+                        through,
+                        closed: true,
+                    };
                 }
                 _ => {
-                    return Chain { steps, start_group, end_group: Some(g), through, closed: false };
+                    return Chain {
+                        steps,
+                        start_group,
+                        end_group: Some(g),
+                        through,
+                        closed: false,
+                    };
                 }
             }
         }
@@ -556,9 +598,7 @@ fn network_curves<const D: usize>(
             } else {
                 all[bi].path.iter().rev().copied().collect()
             };
-            let near_group = |p: &Point<D>| {
-                groups.iter().any(|g| dist(&g.position, p) < keep_off)
-            };
+            let near_group = |p: &Point<D>| groups.iter().any(|g| dist(&g.position, p) < keep_off);
             for &u in &path {
                 let u = u as usize;
                 if group_of[u] != u32::MAX || near_group(&skel.positions[u]) {
@@ -662,37 +702,65 @@ fn network_curves<const D: usize>(
             part: 0,
         });
     }
-    assign_points(cloud, walk, pts, &mut curves);
     nodes.retain(|n| !n.curves.is_empty());
     Ok(PartCurves { curves, nodes })
 }
 
-/// Each thin point of the part goes to the curve whose samples pass nearest.
+/// Assigns every thin point to a curve: the part of its nearest sample point, then the curve
+/// of that part whose samples pass nearest. Returns the input indices of the thin points
+/// whose nearest sample point lies in a part too small to be a curve (noise), ascending.
 fn assign_points<const D: usize>(
     cloud: &CloudResult<D>,
-    walk: &Subset,
-    pts: &[Point<D>],
+    sample: &Subset,
+    sample_points: &[Point<D>],
+    part_of: &[u32],
     curves: &mut [GraphCurve<D>],
-) {
+) -> Result<Vec<u32>> {
+    let thin = &cloud.thinning.points;
     let indexes: Vec<PolylineIndex<D>> = curves
         .iter()
         .map(|c| PolylineIndex::new(&c.curve.samples, false))
         .collect();
+    let sample_index = if sample.is_all() {
+        None
+    } else {
+        Some(crate::neighbours::NeighbourIndex::new(sample_points)?)
+    };
+    let choice: Vec<u32> = thin
+        .par_iter()
+        .enumerate()
+        .map(|(j, p)| {
+            let k = match &sample_index {
+                None => j,
+                Some(ix) => ix.nearest_one(p).map_or(0, |x| x.0),
+            };
+            let part = part_of[k];
+            if part == u32::MAX {
+                return u32::MAX;
+            }
+            curves
+                .iter()
+                .enumerate()
+                .filter(|(_, c)| c.part as u32 == part)
+                .map(|(ci, _)| (indexes[ci].distance(p), ci))
+                .min_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)))
+                .map_or(u32::MAX, |(_, ci)| ci as u32)
+        })
+        .collect();
     let mut lists: Vec<Vec<u32>> = vec![Vec::new(); curves.len()];
-    for (k, p) in pts.iter().enumerate() {
-        let best = indexes
-            .iter()
-            .enumerate()
-            .map(|(ci, ix)| (ix.distance(p), ci))
-            .min_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-        if let Some((_, ci)) = best {
-            lists[ci].push(cloud.kept.parent(walk.parent(k)) as u32);
+    let mut noise = Vec::new();
+    for (j, &c) in choice.iter().enumerate() {
+        let input = cloud.kept.parent(j) as u32;
+        if c == u32::MAX {
+            noise.push(input);
+        } else {
+            lists[c as usize].push(input);
         }
     }
-    for (c, mut l) in curves.iter_mut().zip(lists) {
-        l.sort_unstable();
+    for (c, l) in curves.iter_mut().zip(lists) {
         c.point_indices = l;
     }
+    Ok(noise)
 }
 
 fn mean_of<const D: usize>(points: impl Iterator<Item = Point<D>>) -> Point<D> {
@@ -735,7 +803,11 @@ fn arm_line<const D: usize>(
         }
     }
     if chosen.len() < 2 {
-        chosen = path.iter().skip(1).map(|&u| skel.positions[u as usize]).collect();
+        chosen = path
+            .iter()
+            .skip(1)
+            .map(|&u| skel.positions[u as usize])
+            .collect();
     }
     if chosen.len() < 2 {
         chosen = path.iter().map(|&u| skel.positions[u as usize]).collect();
