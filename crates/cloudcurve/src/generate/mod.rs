@@ -363,6 +363,45 @@ fn sample_theta<const D: usize>(
     }
 }
 
+/// `count` items drawn by `draw(rng, θ)` at θ with density ∝ `weight(θ)` on the spine's range,
+/// one generator seeded by `seed` serving both, then shuffled with the same generator.
+fn draw_shuffled<T, const D: usize>(
+    spine: &Spine<D>,
+    count: usize,
+    seed: u64,
+    weight: impl Fn(Real) -> Real,
+    mut draw: impl FnMut(&mut Rng, Real) -> T,
+) -> Vec<T> {
+    let bound = rejection_bound(spine, &weight);
+    let mut rng = Rng::new(seed);
+    let mut items = Vec::with_capacity(count);
+    while items.len() < count {
+        let theta = sample_theta(spine, &mut rng, bound, &weight);
+        items.push(draw(&mut rng, theta));
+    }
+    rng.shuffle(&mut items);
+    items
+}
+
+/// The band or tube cloud `points` of the shape `name` around `spine`, with the thickness
+/// figures of `profile`.
+fn filled_synthetic<const D: usize>(
+    name: &str,
+    points: Vec<Point<D>>,
+    spine: &Spine<D>,
+    profile: &Profile,
+) -> Synthetic<D> {
+    Synthetic {
+        name: name.to_string(),
+        points,
+        centre: spine.centre(),
+        closed: spine.closed(),
+        mean_half_thickness: profile.mean(),
+        max_half_thickness: profile.max(),
+        normals: None,
+    }
+}
+
 /// A planar cloud: `params.points` points uniform by area in the band between the offset
 /// curves `C(t) ± N(t) r(t)` of `shape` (paper §5, last paragraph).
 ///
@@ -394,11 +433,7 @@ pub fn curve2(shape: Shape2, params: &GenerateParams) -> Result<Synthetic<2>> {
     check_non_overlap(&spine, &profile, "half_thickness", profile.mean())?;
     let r_at = |theta: Real| profile.at(spine.sigma_at(theta));
     let weight = |theta: Real| spine.jet(theta).speed() * r_at(theta);
-    let bound = rejection_bound(&spine, weight);
-    let mut rng = Rng::new(params.seed);
-    let mut points = Vec::with_capacity(params.points);
-    while points.len() < params.points {
-        let theta = sample_theta(&spine, &mut rng, bound, &weight);
+    let points = draw_shuffled(&spine, params.points, params.seed, weight, |rng, theta| {
         let j = spine.jet(theta);
         let speed = j.speed();
         let t = scale(&j.d1, 1.0 / speed);
@@ -408,21 +443,11 @@ pub fn curve2(shape: Shape2, params: &GenerateParams) -> Result<Synthetic<2>> {
         loop {
             let s = rng.range(-r, r);
             if rng.uniform() * (1.0 + kappa.abs() * r) < 1.0 - kappa * s {
-                points.push(add_scaled(&j.p, &n, s));
-                break;
+                break add_scaled(&j.p, &n, s);
             }
         }
-    }
-    rng.shuffle(&mut points);
-    Ok(Synthetic {
-        name: shape.name().to_string(),
-        points,
-        centre: spine.centre(),
-        closed: spine.closed(),
-        mean_half_thickness: profile.mean(),
-        max_half_thickness: profile.max(),
-        normals: None,
-    })
+    });
+    Ok(filled_synthetic(shape.name(), points, &spine, &profile))
 }
 
 /// A space cloud: `params.points` points uniform by volume inside the tube of radius r(u)
@@ -456,11 +481,7 @@ pub fn tube3(shape: Shape3, params: &GenerateParams) -> Result<Synthetic<3>> {
         let r = r_at(theta);
         spine.jet(theta).speed() * r * r
     };
-    let bound = rejection_bound(&spine, weight);
-    let mut rng = Rng::new(params.seed);
-    let mut points = Vec::with_capacity(params.points);
-    while points.len() < params.points {
-        let theta = sample_theta(&spine, &mut rng, bound, &weight);
+    let points = draw_shuffled(&spine, params.points, params.seed, weight, |rng, theta| {
         let j = spine.jet(theta);
         let k = j.curvature_vector();
         let kappa = norm(&k);
@@ -471,21 +492,11 @@ pub fn tube3(shape: Shape3, params: &GenerateParams) -> Result<Synthetic<3>> {
             let (sin, cos) = rng.range(0.0, std::f64::consts::TAU).sin_cos();
             let u = add_scaled(&scale(&n, cos), &b, sin);
             if rng.uniform() * (1.0 + kappa * r) < 1.0 - rho * dot(&u, &k) {
-                points.push(add_scaled(&j.p, &u, rho));
-                break;
+                break add_scaled(&j.p, &u, rho);
             }
         }
-    }
-    rng.shuffle(&mut points);
-    Ok(Synthetic {
-        name: shape.name().to_string(),
-        points,
-        centre: spine.centre(),
-        closed: spine.closed(),
-        mean_half_thickness: profile.mean(),
-        max_half_thickness: profile.max(),
-        normals: None,
-    })
+    });
+    Ok(filled_synthetic(shape.name(), points, &spine, &profile))
 }
 
 /// Largest |g| of the truncated normal deviate that perturbs pipe-surface points.
@@ -542,11 +553,7 @@ pub fn pipe_surface(
     check_non_overlap(&spine, &profile, "radius", radius)?;
     let frames = Frames::new(&spine);
     let weight = |theta: Real| spine.jet(theta).speed();
-    let bound = rejection_bound(&spine, weight);
-    let mut rng = Rng::new(seed);
-    let mut cloud = Vec::with_capacity(points);
-    while cloud.len() < points {
-        let theta = sample_theta(&spine, &mut rng, bound, &weight);
+    let cloud = draw_shuffled(&spine, points, seed, weight, |rng, theta| {
         let j = spine.jet(theta);
         let k = j.curvature_vector();
         let kappa = norm(&k);
@@ -570,9 +577,8 @@ pub fn pipe_surface(
         if random_normal_signs && rng.uniform() < 0.5 {
             normal = scale(&normal, -1.0);
         }
-        cloud.push((p, normal));
-    }
-    rng.shuffle(&mut cloud);
+        (p, normal)
+    });
     let (points, normals) = cloud.into_iter().unzip();
     Ok(Synthetic {
         name: format!("pipe-{}", shape.name()),
