@@ -267,15 +267,7 @@ fn k_nearest<const D: usize>(tree: &KdTree<D>, i: usize, list: &mut [u32], reach
                 }
             }
         } else {
-            let (l, r) = (node.left, node.left + 1);
-            let dl = tree.nodes[l as usize].min_dist2(q);
-            let dr = tree.nodes[r as usize].min_dist2(q);
-            let children = if dl <= dr {
-                [(r, dr), (l, dl)]
-            } else {
-                [(l, dl), (r, dr)]
-            };
-            for (child, d) in children {
+            for (child, d) in children_far_first(tree, node.left, q) {
                 if d <= limit {
                     stack[top] = (child, d);
                     top += 1;
@@ -285,6 +277,24 @@ fn k_nearest<const D: usize>(tree: &KdTree<D>, i: usize, list: &mut [u32], reach
     }
     list.copy_from_slice(&who);
     *reach = limit;
+}
+
+/// The children `left` and `left + 1` of an inner node with their squared distances from `q`,
+/// the farther first: pushed in this order, the nearer one is searched first.
+#[inline]
+fn children_far_first<const D: usize>(
+    tree: &KdTree<D>,
+    left: u32,
+    q: &Point<D>,
+) -> [(u32, Real); 2] {
+    let (l, r) = (left, left + 1);
+    let dl = tree.nodes[l as usize].min_dist2(q);
+    let dr = tree.nodes[r as usize].min_dist2(q);
+    if dl <= dr {
+        [(r, dr), (l, dl)]
+    } else {
+        [(l, dl), (r, dr)]
+    }
 }
 
 /// The shortest edge from tree point `i` to another component, under the key order, into
@@ -360,16 +370,7 @@ fn nearest_other<const D: usize>(
                 }
             }
         } else {
-            let (l, r) = (node.left, node.left + 1);
-            let dl = tree.nodes[l as usize].min_dist2(q);
-            let dr = tree.nodes[r as usize].min_dist2(q);
-            // Push the farther child first so the nearer one is searched first.
-            let children = if dl <= dr {
-                [(r, dr), (l, dl)]
-            } else {
-                [(l, dl), (r, dr)]
-            };
-            for (child, d) in children {
+            for (child, d) in children_far_first(tree, node.left, q) {
                 if node_comp[child as usize] == c {
                     // Only own-component points: never a candidate again.
                     continue;
@@ -501,17 +502,7 @@ mod tests {
 
     #[test]
     fn boruvka_offset_and_scaled_coordinates() {
-        let base = uniform::<3>(1500, SEED);
-        for (offset, scale) in [
-            (1e6, 1.0),
-            (0.0, 1e-6),
-            (1e6, 1e-6),
-            (1e12, 1.0),
-            (-1e12, 1e-3),
-        ] {
-            let pts = affine(&base, offset, scale);
-            assert_same_as_prim(&pts, &boruvka(&pts));
-        }
+        assert_same_as_prim_moved_and_scaled(&uniform::<3>(1500, SEED), boruvka);
     }
 
     #[test]

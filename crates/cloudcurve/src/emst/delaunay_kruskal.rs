@@ -265,17 +265,7 @@ mod tests {
 
     #[test]
     fn delaunay_offset_and_scaled_coordinates() {
-        let base = uniform::<2>(1500, SEED);
-        for (offset, scale) in [
-            (1e6, 1.0),
-            (0.0, 1e-6),
-            (1e6, 1e-6),
-            (1e12, 1.0),
-            (-1e12, 1e-3),
-        ] {
-            let pts = affine(&base, offset, scale);
-            assert_same_as_prim(&pts, &delaunay_kruskal(&pts));
-        }
+        assert_same_as_prim_moved_and_scaled(&uniform::<2>(1500, SEED), delaunay_kruskal);
     }
 
     #[test]

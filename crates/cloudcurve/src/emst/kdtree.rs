@@ -137,12 +137,7 @@ impl<const D: usize> KdTree<D> {
             return;
         }
         let (lo, hi) = bounds(points, perm);
-        let mut axis = 0;
-        for d in 1..D {
-            if hi[d] - lo[d] > hi[axis] - lo[axis] {
-                axis = d;
-            }
-        }
+        let axis = widest_axis(&lo, &hi);
         let mid = perm.len() / 2;
         perm.select_nth_unstable_by(mid, |&i, &j| {
             points[i as usize][axis].total_cmp(&points[j as usize][axis])
@@ -191,6 +186,17 @@ fn bounds<const D: usize>(points: &[Point<D>], perm: &[u32]) -> (Point<D>, Point
         }
     }
     (lo, hi)
+}
+
+/// The axis along which the box `lo`–`hi` is widest (the first of equally wide ones).
+pub(crate) fn widest_axis<const D: usize>(lo: &Point<D>, hi: &Point<D>) -> usize {
+    let mut axis = 0;
+    for d in 1..D {
+        if hi[d] - lo[d] > hi[axis] - lo[axis] {
+            axis = d;
+        }
+    }
+    axis
 }
 
 #[cfg(test)]

@@ -24,6 +24,7 @@ pub use boruvka::boruvka;
 pub use brute_force::brute_force_prim;
 pub use components::components;
 pub use delaunay_kruskal::delaunay_kruskal;
+pub(crate) use kdtree::widest_axis;
 
 use crate::point::{Point, Real};
 use union_find::UnionFind;

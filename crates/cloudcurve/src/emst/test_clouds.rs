@@ -120,3 +120,21 @@ pub(crate) fn assert_same_as_prim<const D: usize>(points: &[Point<D>], edges: &[
     let oracle = assert_matches_prim(points, edges);
     assert_eq!(pairs(edges), pairs(&oracle), "edge set differs from Prim's");
 }
+
+/// Asserts that `mst` gives Prim's edges on `base` moved far off and scaled up and down:
+/// offsets up to 10¹², scales down to 10⁻⁶.
+pub(crate) fn assert_same_as_prim_moved_and_scaled<const D: usize>(
+    base: &[Point<D>],
+    mst: impl Fn(&[Point<D>]) -> Vec<Edge>,
+) {
+    for (offset, scale) in [
+        (1e6, 1.0),
+        (0.0, 1e-6),
+        (1e6, 1e-6),
+        (1e12, 1.0),
+        (-1e12, 1e-3),
+    ] {
+        let pts = affine(base, offset, scale);
+        assert_same_as_prim(&pts, &mst(&pts));
+    }
+}

@@ -241,12 +241,7 @@ fn build<const D: usize>(
     if order.len() <= LEAF_SIZE {
         return index;
     }
-    let mut axis = 0;
-    for k in 1..D {
-        if mhi[k] - mlo[k] > mhi[axis] - mlo[axis] {
-            axis = k;
-        }
-    }
+    let axis = crate::emst::widest_axis(&mlo, &mhi);
     let half = order.len() / 2;
     order.select_nth_unstable_by(half, |&a, &b| {
         mids[a as usize][axis]
