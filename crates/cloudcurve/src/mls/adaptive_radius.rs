@@ -210,6 +210,29 @@ mod tests {
     use crate::neighbours::NeighbourIndex;
     use crate::rng::Rng;
 
+    /// `n` points uniform in `[-x, x] × [-y, y]`, drawn by `rng`.
+    fn uniform_box(rng: &mut Rng, n: usize, x: Real, y: Real) -> Vec<[Real; 2]> {
+        (0..n)
+            .map(|_| [rng.range(-x, x), rng.range(-y, y)])
+            .collect()
+    }
+
+    /// The neighbour index of `pts` and a collector for them.
+    fn index_and_collector(pts: &[[Real; 2]]) -> (NeighbourIndex<2>, Collector) {
+        (NeighbourIndex::new(pts).unwrap(), Collector::new(pts.len()))
+    }
+
+    /// The adaptive search of the tests, with `H₀ = ε_h = 0.05` and `ρ₀ = 0.7` unless set.
+    const SEARCH: RadiusSearch = RadiusSearch {
+        h0: 0.05,
+        eps_h: 0.05,
+        rho0: 0.7,
+        h_max: 3.0,
+        min_neighbours: 12,
+        max_neighbours: 400,
+        adaptive: true,
+    };
+
     #[test]
     fn correlation_of_a_line_is_one_and_of_a_disc_is_zero() {
         assert_eq!(correlation_from_eigenvalues(1.0, 0.0), 1.0);
@@ -261,26 +284,13 @@ mod tests {
 
     #[test]
     fn sorted_ball_search_equals_the_incremental_one() {
-        let mut rng = Rng::new(8);
-        let pts: Vec<[Real; 2]> = (0..3000)
-            .map(|_| [rng.range(-10.0, 10.0), rng.range(-0.3, 0.3)])
-            .collect();
-        let index = NeighbourIndex::new(&pts).unwrap();
+        let pts = uniform_box(&mut Rng::new(8), 3000, 10.0, 0.3);
+        let (index, mut c) = index_and_collector(&pts);
         let conn = Connectivity::Ball(&index);
-        let mut c = Collector::new(pts.len());
-        let search = RadiusSearch {
-            h0: 0.05,
-            eps_h: 0.05,
-            rho0: 0.7,
-            h_max: 3.0,
-            min_neighbours: 12,
-            max_neighbours: 400,
-            adaptive: true,
-        };
         for i in (0..pts.len()).step_by(97) {
-            let a = collect_adaptive(&mut c, &pts, &conn, i, &pts[i], &search, 0.05);
-            let sorted = index.nearest(&pts[i], search.max_neighbours);
-            let b = ball_radius_from_sorted(&pts, &pts[i], &sorted, &search, 0.05);
+            let a = collect_adaptive(&mut c, &pts, &conn, i, &pts[i], &SEARCH, 0.05);
+            let sorted = index.nearest(&pts[i], SEARCH.max_neighbours);
+            let b = ball_radius_from_sorted(&pts, &pts[i], &sorted, &SEARCH, 0.05);
             assert_eq!(a.h, b.h, "point {i}");
             assert_eq!(a.capped, b.capped, "point {i}");
         }
@@ -290,20 +300,14 @@ mod tests {
     fn radius_grows_with_thickness_and_stops_at_the_cap() {
         let mut rng = Rng::new(5);
         for (half, want_min) in [(0.1, 0.2), (0.4, 0.8)] {
-            let pts: Vec<[Real; 2]> = (0..4000)
-                .map(|_| [rng.range(-10.0, 10.0), rng.range(-half, half)])
-                .collect();
-            let index = NeighbourIndex::new(&pts).unwrap();
+            let pts = uniform_box(&mut rng, 4000, 10.0, half);
+            let (index, mut c) = index_and_collector(&pts);
             let conn = Connectivity::Ball(&index);
-            let mut c = Collector::new(pts.len());
             let search = RadiusSearch {
-                h0: 0.05,
-                eps_h: 0.05,
-                rho0: 0.7,
                 h_max: 5.0,
                 min_neighbours: 6,
                 max_neighbours: 100_000,
-                adaptive: true,
+                ..SEARCH
             };
             let centre = (0..pts.len()).find(|&i| pts[i][0].abs() < 1.0).unwrap();
             let out = collect_adaptive(
@@ -342,21 +346,16 @@ mod tests {
     #[test]
     fn an_increment_that_rounds_away_still_ends_at_the_cap() {
         // Noise: never elongated, so the search grows to the cap.
-        let mut rng = Rng::new(3);
-        let pts: Vec<[Real; 2]> = (0..50)
-            .map(|_| [rng.range(-1.0, 1.0), rng.range(-1.0, 1.0)])
-            .collect();
-        let index = NeighbourIndex::new(&pts).unwrap();
+        let pts = uniform_box(&mut Rng::new(3), 50, 1.0, 1.0);
+        let (index, mut c) = index_and_collector(&pts);
         let conn = Connectivity::Ball(&index);
-        let mut c = Collector::new(pts.len());
         let search = RadiusSearch {
             h0: 1.0,
             eps_h: 1e-19,
             rho0: 0.99,
             h_max: 2.0,
-            min_neighbours: 12,
             max_neighbours: 1000,
-            adaptive: true,
+            ..SEARCH
         };
         let a = collect_adaptive(&mut c, &pts, &conn, 0, &pts[0], &search, 1.0);
         assert!(a.capped && a.h == 2.0, "{a:?}");

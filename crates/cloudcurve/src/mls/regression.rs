@@ -189,9 +189,9 @@ mod tests {
         m
     }
 
-    #[test]
-    fn point_off_a_parabola_moves_onto_it() {
-        // Points exactly on y = 0.1 x², plus P* lifted off the curve at x = 0.
+    /// The Gaussian step of radius 3 at P* = (0, 0.3), point 0, lifted off the points exactly on
+    /// y = 0.1 x² (x = -2, -1.9, …, 2) that follow it; and those points.
+    fn step_off_a_parabola() -> (Vec<[Real; 2]>, Step<2>) {
         let mut pts = vec![[0.0, 0.3]];
         for k in -20..=20 {
             let x = k as Real * 0.1;
@@ -199,6 +199,12 @@ mod tests {
         }
         let m = members_of(&pts, 0, 3.0);
         let s = mls_step(&pts, &pts[0], &m, 3.0, Weight::Gaussian).unwrap();
+        (pts, s)
+    }
+
+    #[test]
+    fn point_off_a_parabola_moves_onto_it() {
+        let (_, s) = step_off_a_parabola();
         assert!(
             s.moved[0].abs() < 0.02 && s.moved[1].abs() < 0.02,
             "{:?}",
@@ -254,13 +260,7 @@ mod tests {
 
     #[test]
     fn local_model_reproduces_the_step_and_projects_neighbours() {
-        let mut pts = vec![[0.0, 0.3]];
-        for k in -20..=20 {
-            let x = k as Real * 0.1;
-            pts.push([x, 0.1 * x * x]);
-        }
-        let m = members_of(&pts, 0, 3.0);
-        let s = mls_step(&pts, &pts[0], &m, 3.0, Weight::Gaussian).unwrap();
+        let (pts, s) = step_off_a_parabola();
         let again = s.model.project(&pts[0]);
         assert!(dist(&again, &s.moved) < 1e-12);
         // A point near P*, off the parabola, lands near the parabola.
