@@ -174,6 +174,24 @@ mod tests {
         t
     }
 
+    /// The basis functions of degree `p` on `t` (`n` control points) at `u = s / steps` for
+    /// `s = 0..=steps`: `check(u, k, values)`, with `k` the span of `u`.
+    fn at_even_steps(
+        t: &[Real],
+        p: usize,
+        n: usize,
+        steps: usize,
+        mut check: impl FnMut(Real, usize, &[Real]),
+    ) {
+        let mut out = vec![0.0; p + 1];
+        for s in 0..=steps {
+            let u = s as Real / steps as Real;
+            let k = find_span(t, p, n, u);
+            basis_funs(t, p, k, u, &mut out);
+            check(u, k, &out);
+        }
+    }
+
     #[test]
     fn find_span_at_domain_ends_and_repeated_knots() {
         let t = [0.0, 0.0, 0.0, 0.5, 0.5, 1.0, 1.0, 1.0];
@@ -192,15 +210,11 @@ mod tests {
         for p in 1..=5 {
             let n = p + 1 + rng.below(8);
             let t = random_clamped_knots(&mut rng, p, n);
-            let mut out = vec![0.0; p + 1];
-            for s in 0..=200 {
-                let u = s as Real / 200.0;
-                let k = find_span(&t, p, n, u);
-                basis_funs(&t, p, k, u, &mut out);
+            at_even_steps(&t, p, n, 200, |u, _, out| {
                 let sum: Real = out.iter().sum();
                 assert!((sum - 1.0).abs() < 1e-13, "p={p} u={u} sum={sum}");
                 assert!(out.iter().all(|&v| v >= -1e-15), "p={p} u={u} {out:?}");
-            }
+            });
         }
     }
 
@@ -210,11 +224,7 @@ mod tests {
         for p in 1..=4 {
             let n = p + 4;
             let t = random_clamped_knots(&mut rng, p, n);
-            let mut out = vec![0.0; p + 1];
-            for s in 0..=50 {
-                let u = s as Real / 50.0;
-                let k = find_span(&t, p, n, u);
-                basis_funs(&t, p, k, u, &mut out);
+            at_even_steps(&t, p, n, 50, |u, k, out| {
                 for i in 0..n {
                     let expect = naive_basis(&t, i, p, u, 1.0);
                     let got = if i + p >= k && i <= k {
@@ -224,7 +234,7 @@ mod tests {
                     };
                     assert!((got - expect).abs() < 1e-13, "p={p} i={i} u={u}");
                 }
-            }
+            });
         }
     }
 

@@ -74,6 +74,47 @@ fn stages<const D: usize>(cloud: &[[f64; D]], truth: &[[f64; D]]) -> [Vec<[f64; 
     [thin, ordered, fit]
 }
 
+/// A figure of every layer, with the [`stages`] of `cloud` and `truth` and every `k`-th fit
+/// point as the control polygon, rendered and [kept](keep) as `name`.
+fn all_layers_svg<const D: usize>(
+    title: &str,
+    subtitle: &str,
+    cloud: &[[f64; D]],
+    truth: &[[f64; D]],
+    k: usize,
+    name: &str,
+) -> String {
+    let [thin, ordered, fit] = stages(cloud, truth);
+    let control = every(&fit, k);
+    let svg = render_svg(
+        &Figure::new(title)
+            .with_subtitle(subtitle)
+            .with_input(cloud)
+            .with_thin(&thin)
+            .with_ordered(&ordered)
+            .with_curve(&fit)
+            .with_control_polygon(&control)
+            .with_truth(truth),
+    );
+    keep(name, &svg);
+    svg
+}
+
+/// A figure of an input, a thin cloud and a curve, rendered.
+fn input_thin_curve_svg<const D: usize>(
+    title: &str,
+    input: &[[f64; D]],
+    thin: &[[f64; D]],
+    curve: &[[f64; D]],
+) -> String {
+    render_svg(
+        &Figure::new(title)
+            .with_input(input)
+            .with_thin(thin)
+            .with_curve(curve),
+    )
+}
+
 fn count_of(svg: &str, needle: &str) -> usize {
     svg.matches(needle).count()
 }
@@ -173,19 +214,8 @@ fn only_non_finite_points_give_the_empty_figure() {
 #[test]
 fn legend_lists_present_layers_with_counts() {
     let (cloud, truth) = spiral(1000, 7);
-    let [thin, ordered, fit] = stages(&cloud, &truth);
-    let control = every(&fit, 8);
-    let svg = render_svg(
-        &Figure::new("spiral")
-            .with_subtitle("1000 points · H₀=0.31 · 2 passes · 51 control points")
-            .with_input(&cloud)
-            .with_thin(&thin)
-            .with_ordered(&ordered)
-            .with_curve(&fit)
-            .with_control_polygon(&control)
-            .with_truth(&truth),
-    );
-    keep("spiral_2d", &svg);
+    let subtitle = "1000 points · H₀=0.31 · 2 passes · 51 control points";
+    let svg = all_layers_svg("spiral", subtitle, &cloud, &truth, 8, "spiral_2d");
     assert!(svg.starts_with("<svg"));
     assert!(svg.trim_end().ends_with("</svg>"));
     assert!(svg.contains("H₀=0.31"));
@@ -315,12 +345,7 @@ fn rendering_is_deterministic() {
 fn big_input_is_subsampled_and_says_so() {
     let (cloud, truth) = spiral(1_000_000, 3);
     let thin = every(&cloud, 10);
-    let svg = render_svg(
-        &Figure::new("a million")
-            .with_input(&cloud)
-            .with_thin(&thin)
-            .with_curve(&truth),
-    );
+    let svg = input_thin_curve_svg("a million", &cloud, &thin, &truth);
     keep("million", &svg);
     assert!(svg.contains("input 1,000,000 (every 50th drawn)"));
     assert!(svg.contains("thin 100,000 (every 5th drawn)"));
@@ -333,39 +358,24 @@ fn big_input_is_subsampled_and_says_so() {
 #[test]
 fn hundred_thousand_points_stay_small() {
     let (cloud, truth) = spiral(100_000, 9);
-    let svg = render_svg(
-        &Figure::new("1e5")
-            .with_input(&cloud)
-            .with_thin(&cloud)
-            .with_curve(&truth),
-    );
+    let svg = input_thin_curve_svg("1e5", &cloud, &cloud, &truth);
     assert!(svg.len() < 2_000_000, "{} bytes", svg.len());
     let (cloud3, truth3) = helix(100_000, 9);
-    let svg3 = render_svg(
-        &Figure::new("1e5 3D")
-            .with_input(&cloud3)
-            .with_thin(&cloud3)
-            .with_curve(&truth3),
-    );
+    let svg3 = input_thin_curve_svg("1e5 3D", &cloud3, &cloud3, &truth3);
     assert!(svg3.len() < 5_000_000, "{} bytes", svg3.len());
 }
 
 #[test]
 fn three_d_has_three_labelled_views_and_one_legend() {
     let (cloud, truth) = helix(1000, 1);
-    let [thin, ordered, fit] = stages(&cloud, &truth);
-    let control = every(&fit, 6);
-    let svg = render_svg(
-        &Figure::new("helix")
-            .with_subtitle("1000 points · 2 passes")
-            .with_input(&cloud)
-            .with_thin(&thin)
-            .with_ordered(&ordered)
-            .with_curve(&fit)
-            .with_control_polygon(&control)
-            .with_truth(&truth),
+    let svg = all_layers_svg(
+        "helix",
+        "1000 points · 2 passes",
+        &cloud,
+        &truth,
+        6,
+        "helix_3d",
     );
-    keep("helix_3d", &svg);
     for view in ["top (XY)", "front (XZ)", "side (YZ)", "isometric"] {
         assert_eq!(count_of(&svg, view), 1, "{view}");
     }
