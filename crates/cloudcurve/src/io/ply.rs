@@ -164,6 +164,16 @@ fn header_error(source_name: &str, line: usize, message: impl Into<String>) -> R
     ReadError::at(source_name, line, ReadErrorKind::PlyHeader { message })
 }
 
+/// Line `line` is longer than `options.max_line_bytes`.
+fn line_too_long(source_name: &str, line: usize, options: &ReadOptions) -> ReadError {
+    let limit = options.max_line_bytes;
+    ReadError::at(
+        source_name,
+        line,
+        ReadErrorKind::LineTooLong { line, limit },
+    )
+}
+
 fn parse_header<R: BufRead>(
     reader: &mut R,
     source_name: &str,
@@ -185,14 +195,7 @@ fn parse_header<R: BufRead>(
             LineRead::Eof => {
                 return Err(header_error(source_name, line - 1, "no end_header line"));
             }
-            LineRead::TooLong => {
-                let limit = options.max_line_bytes;
-                return Err(ReadError::at(
-                    source_name,
-                    line,
-                    ReadErrorKind::LineTooLong { line, limit },
-                ));
-            }
+            LineRead::TooLong => return Err(line_too_long(source_name, line, options)),
             LineRead::Line { consumed } => bytes += consumed as u64,
         }
         let Ok(text) = std::str::from_utf8(&buf) else {
@@ -573,14 +576,7 @@ pub(crate) fn read_ply<R: BufRead>(
                             .map_err(|e| ReadError::at(source_name, line, ReadErrorKind::Io(e)))?;
                     match status {
                         LineRead::Eof => return Err(truncated(Some(line - 1), row)),
-                        LineRead::TooLong => {
-                            let limit = options.max_line_bytes;
-                            return Err(ReadError::at(
-                                source_name,
-                                line,
-                                ReadErrorKind::LineTooLong { line, limit },
-                            ));
-                        }
+                        LineRead::TooLong => return Err(line_too_long(source_name, line, options)),
                         LineRead::Line { .. } => {}
                     }
                     let Ok(text) = std::str::from_utf8(&buf) else {
@@ -670,6 +666,11 @@ mod tests {
 
     fn read(bytes: &[u8], size: Option<u64>) -> Result<PointTable, ReadError> {
         read_ply(Cursor::new(bytes), "c.ply", &ReadOptions::default(), size)
+    }
+
+    /// The message refusing the PLY text `text`, read with no known size.
+    fn refusal(text: &str) -> String {
+        read(text.as_bytes(), None).unwrap_err().to_string()
     }
 
     /// A binary PLY file: `header` (without `ply`/`format`/`end_header`) and the body.
@@ -820,7 +821,7 @@ mod tests {
         let text = "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\n\
             property float y\nend_header\n1 2\n3 4\n";
         assert_eq!(
-            read(text.as_bytes(), None).unwrap_err().to_string(),
+            refusal(text),
             "c.ply:8: the PLY body ends after 2 of the 4 \"vertex\" rows the header declares"
         );
     }
@@ -830,7 +831,7 @@ mod tests {
         let text = "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n\
             property float y\nend_header\n1 2\n3 4\n\n";
         assert_eq!(
-            read(text.as_bytes(), None).unwrap_err().to_string(),
+            refusal(text),
             "c.ply:8: data after the last element: the PLY header counts disagree with the body"
         );
         let header = "element vertex 1\nproperty float x\nproperty float y\n";
@@ -845,21 +846,16 @@ mod tests {
         let text = "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\n\
             property float y\nend_header\n1 2\n3 oops\n";
         assert_eq!(
-            read(text.as_bytes(), None).unwrap_err().to_string(),
+            refusal(text),
             "c.ply:8: PLY \"vertex\" row 1: property \"y\": \"oops\" is not a number"
         );
         let text = "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n\
             property float y\nend_header\n1 2 3\n";
-        assert!(read(text.as_bytes(), None)
-            .unwrap_err()
-            .to_string()
+        assert!(refusal(text)
             .starts_with("c.ply:7: PLY \"vertex\" row 0: more values than the 2 properties"));
         let text = "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n\
             property float y\nend_header\n1\n";
-        assert!(read(text.as_bytes(), None)
-            .unwrap_err()
-            .to_string()
-            .contains("too few values"));
+        assert!(refusal(text).contains("too few values"));
     }
 
     #[test]
@@ -935,14 +931,11 @@ mod tests {
         let text = "ply\nformat ascii 1.0\nelement vertex 1\nproperty float y\n\
             property float z\nend_header\n1 2\n";
         assert_eq!(
-            read(text.as_bytes(), None).unwrap_err().to_string(),
+            refusal(text),
             "c.ply:3: the PLY \"vertex\" element has no \"x\" property"
         );
         let text = "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nend_header\n1\n";
-        assert!(read(text.as_bytes(), None)
-            .unwrap_err()
-            .to_string()
-            .contains("no \"y\""));
+        assert!(refusal(text).contains("no \"y\""));
     }
 
     #[test]
@@ -950,7 +943,7 @@ mod tests {
         let text = "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n\
             property float y\nproperty float nx\nproperty float nz\nend_header\n1 2 0 1\n";
         assert_eq!(
-            read(text.as_bytes(), None).unwrap_err().to_string(),
+            refusal(text),
             "c.ply:3: the PLY \"vertex\" element has nx nz but not all of nx, ny, nz"
         );
     }
@@ -959,7 +952,7 @@ mod tests {
     fn no_vertex_element() {
         let text = "ply\nformat ascii 1.0\nelement face 0\nproperty list uchar int i\nend_header\n";
         assert_eq!(
-            read(text.as_bytes(), None).unwrap_err().to_string(),
+            refusal(text),
             "c.ply: the PLY header declares no \"vertex\" element"
         );
     }
@@ -968,10 +961,7 @@ mod tests {
     fn zero_vertices_is_no_points() {
         let text = "ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\n\
             property float y\nend_header\n";
-        assert_eq!(
-            read(text.as_bytes(), None).unwrap_err().to_string(),
-            "c.ply:3: no points"
-        );
+        assert_eq!(refusal(text), "c.ply:3: no points");
     }
 
     #[test]
@@ -985,10 +975,7 @@ mod tests {
         );
         let text = "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n\
             property float y\nend_header\ninf 2\n";
-        assert!(read(text.as_bytes(), None)
-            .unwrap_err()
-            .to_string()
-            .starts_with("c.ply:7: PLY vertex 0"));
+        assert!(refusal(text).starts_with("c.ply:7: PLY vertex 0"));
     }
 
     #[test]
@@ -1004,10 +991,7 @@ mod tests {
             ("ply\nelement vertex 1\nproperty float x\nend_header\n", "c.ply:4: invalid PLY header: no format line"),
         ];
         for (text, message) in cases {
-            assert_eq!(
-                read(text.as_bytes(), None).unwrap_err().to_string(),
-                message
-            );
+            assert_eq!(refusal(text), message);
         }
         let e = read(b"ply\nformat ascii 1.0\nbogus line\n", None).unwrap_err();
         assert_eq!(
