@@ -11,6 +11,13 @@ use cloudcurve::pipe::{reconstruct_pipe, PipeParams};
 use cloudcurve::reconstruct::{reconstruct, ReconstructParams};
 use cloudcurve::Error;
 
+/// The parameters of the reconstruct fuzz targets: `thin`, and 50 samples.
+fn fuzz_params(thin: ThinParams) -> ReconstructParams {
+    ReconstructParams::default()
+        .with_thin(thin)
+        .with_samples(50)
+}
+
 /// Runs `f` on a thread and fails if it takes longer than `seconds`.
 fn within<T: Send + 'static>(seconds: u64, f: impl FnOnce() -> T + Send + 'static) -> T {
     let (tx, rx) = mpsc::channel();
@@ -35,15 +42,13 @@ fn three_points_report_the_degree_of_the_fitted_segment() {
         [1.043488212405585e-9, 1.0217441062027924e-9],
         [1.0027466239414055e-9, 1.0012497979981846e-9],
     ];
-    let params = ReconstructParams::default()
-        .with_thin(
-            ThinParams::default()
-                .with_adaptive(false)
-                .with_min_neighbours(29)
-                .with_max_neighbours(7453)
-                .with_work_points(335),
-        )
-        .with_samples(50);
+    let params = fuzz_params(
+        ThinParams::default()
+            .with_adaptive(false)
+            .with_min_neighbours(29)
+            .with_max_neighbours(7453)
+            .with_work_points(335),
+    );
     let rec = within(60, move || reconstruct(&points, &params)).unwrap();
     assert_eq!(rec.bspline().degree(), 1);
     assert_eq!(rec.curve.params.degree, rec.bspline().degree());
@@ -60,15 +65,13 @@ fn tiny_h0_with_automatic_eps_h_ends() {
         [8.614173228346457e-16, 2.0157480314960582e-16],
         [1.0440944881889765e-15, 9.448818897637307e-18],
     ];
-    let params = ReconstructParams::default()
-        .with_thin(
-            ThinParams::default()
-                .with_h0(Some(2.0818824673712792e-178))
-                .with_weight(Weight::Gaussian)
-                .with_max_passes(4)
-                .with_min_neighbours(255),
-        )
-        .with_samples(50);
+    let params = fuzz_params(
+        ThinParams::default()
+            .with_h0(Some(2.0818824673712792e-178))
+            .with_weight(Weight::Gaussian)
+            .with_max_passes(4)
+            .with_min_neighbours(255),
+    );
     let (r, params) = within(60, move || (reconstruct(&points, &params), params));
     match r {
         Ok(rec) => {
@@ -90,15 +93,13 @@ fn eps_h_too_small_for_the_radius_range_is_refused() {
         [1.0000019203334878e-8, 9.999999987648602e-9],
         [1.0000400355138717e-8, 1.0000099987648603e-8],
     ];
-    let params = ReconstructParams::default()
-        .with_thin(
-            ThinParams::default()
-                .with_h0(Some(1.432376959406487e-13))
-                .with_eps_h(Some(1.1739220246463235e-308))
-                .with_neighbourhood(Neighbourhood::Ball)
-                .with_max_passes(4),
-        )
-        .with_samples(50);
+    let params = fuzz_params(
+        ThinParams::default()
+            .with_h0(Some(1.432376959406487e-13))
+            .with_eps_h(Some(1.1739220246463235e-308))
+            .with_neighbourhood(Neighbourhood::Ball)
+            .with_max_passes(4),
+    );
     let e = within(60, move || reconstruct(&points, &params)).unwrap_err();
     let Error::InvalidParameter { name, .. } = &e else {
         panic!("{e:?}");
@@ -124,18 +125,16 @@ fn fit_points_stay_near_a_three_point_cloud() {
         [2.968701472015576e-16, 1.2537756499616347e-16],
         [-4.617501503178321e-16, 6.847260284615843e-17],
     ];
-    let params = ReconstructParams::default()
-        .with_thin(
-            ThinParams::default()
-                .with_adaptive(false)
-                .with_neighbourhood(Neighbourhood::Ball)
-                .with_weight(Weight::Gaussian)
-                .with_max_passes(4)
-                .with_min_neighbours(61)
-                .with_max_neighbours(65535)
-                .with_work_points(335),
-        )
-        .with_samples(50);
+    let params = fuzz_params(
+        ThinParams::default()
+            .with_adaptive(false)
+            .with_neighbourhood(Neighbourhood::Ball)
+            .with_weight(Weight::Gaussian)
+            .with_max_passes(4)
+            .with_min_neighbours(61)
+            .with_max_neighbours(65535)
+            .with_work_points(335),
+    );
     let rec = within(60, move || reconstruct(&points, &params)).unwrap();
     // The cloud's box, grown by its diagonal on every side (the fuzz targets' bound).
     let (x0, x1): (f64, f64) = (-4.617501503178321e-16, 2.968701472015576e-16);

@@ -78,6 +78,12 @@ fn with_outliers<const D: usize>(mut syn: Synthetic<D>, fraction: Real) -> Synth
     syn
 }
 
+/// A plane cloud of `points` points seeded by `seed`, with a `fraction` of outliers added.
+fn plane_cloud(shape: Shape2, points: usize, seed: u64, fraction: Real) -> Synthetic<2> {
+    let p = GenerateParams::new().with_points(points).with_seed(seed);
+    with_outliers(curve2(shape, &p).unwrap(), fraction)
+}
+
 /// Reconstructs a generated cloud with every parameter automatic and checks its indices
 /// against the true centre curve.
 fn reconstruct_and_check<const D: usize>(syn: &Synthetic<D>) -> Reconstruction<D> {
@@ -108,8 +114,7 @@ fn indices_name_input_points_with_outliers() {
 fn indices_name_input_points_of_a_component() {
     // Two copies of a spiral side by side; with outliers, so that every index space (kept,
     // component) is in play.
-    let p = GenerateParams::new().with_points(3000).with_seed(5);
-    let a = with_outliers(curve2(Shape2::Arc, &p).unwrap(), 0.02);
+    let a = plane_cloud(Shape2::Arc, 3000, 5, 0.02);
     let shift = 40.0;
     let mut input = a.points.clone();
     // The second part is smaller, so it is component 1.
@@ -139,8 +144,7 @@ fn indices_name_input_points_of_a_component() {
 fn indices_name_input_points_beyond_the_working_subset() {
     // More points than the working subset (10,000): the outlier step and the thinning run on
     // the subset, every other point follows.
-    let p = GenerateParams::new().with_points(30_000).with_seed(9);
-    let syn = with_outliers(curve2(Shape2::Spiral, &p).unwrap(), 0.02);
+    let syn = plane_cloud(Shape2::Spiral, 30_000, 9, 0.02);
     let rec = reconstruct_and_check(&syn);
     assert!(!rec.cloud.thinning.work.is_all());
 }
@@ -148,9 +152,6 @@ fn indices_name_input_points_beyond_the_working_subset() {
 #[test]
 fn indices_name_input_points_beyond_the_ordering_subsample() {
     // A thin cloud larger than ORDER_POINTS is ordered through a subsample of it.
-    let p = GenerateParams::new()
-        .with_points(ORDER_POINTS + 20_000)
-        .with_seed(4);
-    let syn = with_outliers(curve2(Shape2::Sine, &p).unwrap(), 0.01);
+    let syn = plane_cloud(Shape2::Sine, ORDER_POINTS + 20_000, 4, 0.01);
     reconstruct_and_check(&syn);
 }

@@ -1,22 +1,33 @@
 //! The curve must not depend on where the cloud sits, how it is turned or scaled, or the
 //! order of its points.
 
-use cloudcurve::generate::{curve2, GenerateParams, Shape2, Thickness};
+use cloudcurve::generate::{curve2, GenerateParams, Shape2, Synthetic, Thickness};
 use cloudcurve::metrics::compare_polylines;
 use cloudcurve::reconstruct::{reconstruct, ReconstructParams};
 use cloudcurve::rng::Rng;
 use cloudcurve::Point;
 
-fn cloud(shape: Shape2) -> (Vec<Point<2>>, f64) {
-    let s = curve2(
+/// The points and mean half-thickness of a cloud of `points` points, seeded by `seed`, whose
+/// thickness varies threefold, made by `generate` (`curve2` or `tube3`).
+fn varying_cloud<S, const D: usize>(
+    generate: fn(S, &GenerateParams) -> cloudcurve::Result<Synthetic<D>>,
+    shape: S,
+    points: usize,
+    seed: u64,
+) -> (Vec<Point<D>>, f64) {
+    let s = generate(
         shape,
         &GenerateParams::default()
-            .with_points(2000)
-            .with_seed(3)
+            .with_points(points)
+            .with_seed(seed)
             .with_thickness(Thickness::Varying { ratio: 3.0 }),
     )
     .unwrap();
     (s.points, s.mean_half_thickness)
+}
+
+fn cloud(shape: Shape2) -> (Vec<Point<2>>, f64) {
+    varying_cloud(curve2, shape, 2000, 3)
 }
 
 /// Reconstructs `pts` transformed by `f`, maps the curve back with `back`, and returns the
@@ -34,6 +45,46 @@ fn deviation<const D: usize>(
     let samples: Vec<Point<D>> = rec.curve.samples.iter().map(&back).collect();
     compare_polylines(
         &samples,
+        rec.curve.closed,
+        &base.curve.samples,
+        base.curve.closed,
+        r,
+    )
+    .hausdorff
+        / r
+}
+
+/// [`deviation`] for a translation of every point by `offset`.
+fn translation_deviation<const D: usize>(pts: &[Point<D>], r: f64, offset: Point<D>) -> f64 {
+    deviation(
+        pts,
+        r,
+        |p| std::array::from_fn(|k| p[k] + offset[k]),
+        |p| std::array::from_fn(|k| p[k] - offset[k]),
+    )
+}
+
+/// [`deviation`] for a scaling of every coordinate by `k`.
+fn scaling_deviation<const D: usize>(pts: &[Point<D>], r: f64, k: f64) -> f64 {
+    deviation(pts, r, |p| p.map(|c| c * k), |p| p.map(|c| c / k))
+}
+
+/// Reconstructs `pts` and the same points shuffled with the seed `seed`, checks that the thin
+/// clouds agree point by point, and returns the Hausdorff distance between the two curves, in
+/// units of the half-thickness.
+fn shuffled_deviation<const D: usize>(pts: &[Point<D>], r: f64, seed: u64) -> f64 {
+    let base = reconstruct(pts, &ReconstructParams::default()).unwrap();
+    let mut order: Vec<usize> = (0..pts.len()).collect();
+    Rng::new(seed).shuffle(&mut order);
+    let shuffled: Vec<Point<D>> = order.iter().map(|&i| pts[i]).collect();
+    let rec = reconstruct(&shuffled, &ReconstructParams::default()).unwrap();
+    // The thin cloud is order-independent exactly (Jacobi passes): compare point by point.
+    for (k, &i) in order.iter().enumerate() {
+        let (a, b) = (rec.cloud.thinning.points[k], base.cloud.thinning.points[i]);
+        assert!((0..D).all(|c| (a[c] - b[c]).abs() < 1e-9));
+    }
+    compare_polylines(
+        &rec.curve.samples,
         rec.curve.closed,
         &base.curve.samples,
         base.curve.closed,
@@ -72,12 +123,7 @@ fn rotation_by_an_arbitrary_angle_rotates_the_curve() {
 #[test]
 fn translation_by_a_million_translates_the_curve() {
     let (pts, r) = cloud(Shape2::Sine);
-    let d = deviation(
-        &pts,
-        r,
-        |p| [p[0] + 1e6, p[1] - 1e6],
-        |p| [p[0] - 1e6, p[1] + 1e6],
-    );
+    let d = translation_deviation(&pts, r, [1e6, -1e6]);
     assert!(d < TOL, "{d}");
 }
 
@@ -85,7 +131,7 @@ fn translation_by_a_million_translates_the_curve() {
 fn scaling_by_a_thousandth_and_a_thousand_scales_the_curve() {
     let (pts, r) = cloud(Shape2::Arc);
     for k in [1e-3, 1e3] {
-        let d = deviation(&pts, r, |p| [p[0] * k, p[1] * k], |p| [p[0] / k, p[1] / k]);
+        let d = scaling_deviation(&pts, r, k);
         assert!(d < TOL, "scale {k}: {d}");
     }
 }
@@ -93,47 +139,20 @@ fn scaling_by_a_thousandth_and_a_thousand_scales_the_curve() {
 #[test]
 fn shuffling_the_points_gives_the_same_curve() {
     let (pts, r) = cloud(Shape2::Spiral);
-    let base = reconstruct(&pts, &ReconstructParams::default()).unwrap();
-    let mut order: Vec<usize> = (0..pts.len()).collect();
-    Rng::new(99).shuffle(&mut order);
-    let shuffled: Vec<Point<2>> = order.iter().map(|&i| pts[i]).collect();
-    let rec = reconstruct(&shuffled, &ReconstructParams::default()).unwrap();
-    // The thin cloud is order-independent exactly (Jacobi passes): compare point by point.
-    for (k, &i) in order.iter().enumerate() {
-        let a = rec.cloud.thinning.points[k];
-        let b = base.cloud.thinning.points[i];
-        assert!((a[0] - b[0]).abs() < 1e-9 && (a[1] - b[1]).abs() < 1e-9);
-    }
-    let d = compare_polylines(
-        &rec.curve.samples,
-        rec.curve.closed,
-        &base.curve.samples,
-        base.curve.closed,
-        r,
-    )
-    .hausdorff
-        / r;
+    let d = shuffled_deviation(&pts, r, 99);
     assert!(d < TOL, "{d}");
 }
 
 mod three_d {
-    use super::{deviation, TOL, TOL_SHUFFLE};
-    use cloudcurve::generate::{tube3, GenerateParams, Shape3, Thickness};
-    use cloudcurve::metrics::compare_polylines;
-    use cloudcurve::reconstruct::{reconstruct, ReconstructParams};
-    use cloudcurve::rng::Rng;
+    use super::{
+        deviation, scaling_deviation, shuffled_deviation, translation_deviation, varying_cloud,
+        TOL, TOL_SHUFFLE,
+    };
+    use cloudcurve::generate::{tube3, Shape3};
     use cloudcurve::Point;
 
     fn cloud(shape: Shape3) -> (Vec<Point<3>>, f64) {
-        let s = tube3(
-            shape,
-            &GenerateParams::default()
-                .with_points(3000)
-                .with_seed(5)
-                .with_thickness(Thickness::Varying { ratio: 3.0 }),
-        )
-        .unwrap();
-        (s.points, s.mean_half_thickness)
+        varying_cloud(tube3, shape, 3000, 5)
     }
 
     /// Rotation by `angle` about the unit `axis` (Rodrigues).
@@ -182,15 +201,10 @@ mod three_d {
     #[test]
     fn translation_and_scaling_in_space() {
         let (pts, r) = cloud(Shape3::Spiral3);
-        let d = deviation(
-            &pts,
-            r,
-            |p| [p[0] + 1e6, p[1] - 2e6, p[2] + 3e6],
-            |p| [p[0] - 1e6, p[1] + 2e6, p[2] - 3e6],
-        );
+        let d = translation_deviation(&pts, r, [1e6, -2e6, 3e6]);
         assert!(d < TOL, "translation: {d}");
         for k in [1e-3, 1e3] {
-            let d = deviation(&pts, r, |p| p.map(|c| c * k), |p| p.map(|c| c / k));
+            let d = scaling_deviation(&pts, r, k);
             assert!(d < TOL, "scale {k}: {d}");
         }
     }
@@ -198,23 +212,7 @@ mod three_d {
     #[test]
     fn shuffling_points_in_space_gives_the_same_curve() {
         let (pts, r) = cloud(Shape3::Helix);
-        let base = reconstruct(&pts, &ReconstructParams::default()).unwrap();
-        let mut order: Vec<usize> = (0..pts.len()).collect();
-        Rng::new(3).shuffle(&mut order);
-        let shuffled: Vec<Point<3>> = order.iter().map(|&i| pts[i]).collect();
-        let rec = reconstruct(&shuffled, &ReconstructParams::default()).unwrap();
-        for (k, &i) in order.iter().enumerate() {
-            let (a, b) = (rec.cloud.thinning.points[k], base.cloud.thinning.points[i]);
-            assert!((0..3).all(|c| (a[c] - b[c]).abs() < 1e-9));
-        }
-        let d = compare_polylines(
-            &rec.curve.samples,
-            rec.curve.closed,
-            &base.curve.samples,
-            base.curve.closed,
-            r,
-        )
-        .hausdorff;
-        assert!(d / r < TOL_SHUFFLE, "{}", d / r);
+        let d = shuffled_deviation(&pts, r, 3);
+        assert!(d < TOL_SHUFFLE, "{d}");
     }
 }
