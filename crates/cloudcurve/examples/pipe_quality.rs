@@ -11,19 +11,13 @@ use cloudcurve::metrics::{compare_polylines, supported_span};
 use cloudcurve::pipe::{reconstruct_pipe, PipeParams};
 use std::time::Instant;
 
+mod common;
+
 const PERTURBATION: f64 = 0.02;
 const SEEDS: [u64; 3] = [1, 2, 3];
 
 fn main() {
-    let sizes: Vec<usize> = std::env::args()
-        .skip(1)
-        .filter_map(|a| a.parse().ok())
-        .collect();
-    let sizes = if sizes.is_empty() {
-        vec![1000, 20_000]
-    } else {
-        sizes
-    };
+    let sizes = common::sizes_from_args(&[1000, 20_000]);
     println!("| spine | r | n | normals | seed | radius error | ± (1σ) | Hausdorff / r | mean / r | closed right | surface mean / applied | surface max / r | control points | seconds |");
     println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     for &n in &sizes {

@@ -13,6 +13,24 @@ use cloudcurve::metrics::{compare_polylines, self_intersections_2d, supported_sp
 use cloudcurve::reconstruct::{reconstruct, ReconstructParams};
 use std::time::Instant;
 
+mod common;
+
+/// The environment variable `name`, parsed, when it is set and parses.
+fn env<T: std::str::FromStr>(name: &str) -> Option<T> {
+    std::env::var(name).ok().and_then(|s| s.parse().ok())
+}
+
+/// When `DUMP` names a folder, writes what `write` produces to
+/// `$DUMP/<name>-<n>-<thickness>.<ext>`.
+fn dump(name: &str, n: usize, thick: &str, ext: &str, write: impl FnOnce(&mut Vec<u8>)) {
+    if let Ok(dir) = std::env::var("DUMP") {
+        let path = format!("{dir}/{name}-{n}-{}.{ext}", thick.replace([' ', '×'], ""));
+        let mut b = Vec::new();
+        write(&mut b);
+        std::fs::write(path, b).unwrap();
+    }
+}
+
 fn row<const D: usize>(
     syn: &Synthetic<D>,
     seed: u64,
@@ -23,37 +41,21 @@ fn row<const D: usize>(
     let r = syn.mean_half_thickness;
     let truth = supported_span(&syn.centre, syn.closed, &syn.points);
     let mut noisy = syn.clone();
-    let fraction: f64 = std::env::var("OUTLIERS")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(0.0);
+    let fraction: f64 = env("OUTLIERS").unwrap_or(0.0);
     // The same outliers as `cloudcurve generate --seed S --outliers F`.
     noisy.add_outliers(fraction, seed).unwrap();
-    if let Ok(dir) = std::env::var("DUMP") {
-        let path = format!(
-            "{dir}/{}-{n}-{}.xyz",
-            syn.name,
-            thick.replace([' ', '×'], "")
-        );
-        let mut b = Vec::new();
-        cloudcurve::io::write_points_xyz(&mut b, &noisy.points).unwrap();
-        std::fs::write(path, b).unwrap();
-    }
+    dump(&syn.name, n, thick, "xyz", |b| {
+        cloudcurve::io::write_points_xyz(b, &noisy.points).unwrap()
+    });
     let t = Instant::now();
     let mut params = ReconstructParams::default();
-    if let Some(f) = std::env::var("OUTLIER_FACTOR")
-        .ok()
-        .and_then(|s| s.parse().ok())
-    {
+    if let Some(f) = env("OUTLIER_FACTOR") {
         params.outliers.factor = f;
     }
     if std::env::var_os("KEEP_OUTLIERS").is_some() {
         params.outliers.enabled = false;
     }
-    if let Some(f) = std::env::var("LOCAL_FACTOR")
-        .ok()
-        .and_then(|s| s.parse().ok())
-    {
+    if let Some(f) = env("LOCAL_FACTOR") {
         params.outliers.local_factor = f;
     }
     let rec = match reconstruct(&noisy.points, &params) {
@@ -64,16 +66,9 @@ fn row<const D: usize>(
         }
     };
     let secs = t.elapsed().as_secs_f64();
-    if let Ok(dir) = std::env::var("DUMP") {
-        let path = format!(
-            "{dir}/{}-{n}-{}.json",
-            syn.name,
-            thick.replace([' ', '×'], "")
-        );
-        let mut b = Vec::new();
-        cloudcurve::io::result_json::write_json(&rec, false, &mut b).unwrap();
-        std::fs::write(path, b).unwrap();
-    }
+    dump(&syn.name, n, thick, "json", |b| {
+        cloudcurve::io::result_json::write_json(&rec, false, b).unwrap()
+    });
     let c = compare_polylines(&rec.curve.samples, rec.curve.closed, truth, syn.closed, r);
     println!(
         "| {} | {} | {} | {} | {:.3} | {:.3} | {:.4} | {} | {} | {} | {} | {:.2} |",
@@ -97,21 +92,10 @@ fn row<const D: usize>(
 }
 
 fn main() {
-    let sizes: Vec<usize> = std::env::args()
-        .skip(1)
-        .filter_map(|a| a.parse().ok())
-        .collect();
-    let sizes = if sizes.is_empty() {
-        vec![1000, 10_000]
-    } else {
-        sizes
-    };
+    let sizes = common::sizes_from_args(&[1000, 10_000]);
     println!("| shape | n | thickness | open/closed right | Hausdorff / r | mean / r | coverage | self-intersections | ordered | control points | passes | seconds |");
     println!("|---|---|---|---|---|---|---|---|---|---|---|---|");
-    let seed: u64 = std::env::var("SEED")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(7);
+    let seed: u64 = env("SEED").unwrap_or(7);
     for &n in &sizes {
         for (thick, th) in [
             ("constant", Thickness::Constant),
