@@ -624,20 +624,7 @@ fn network_curves<const D: usize>(
         if fit.len() < 2 {
             continue;
         }
-        let ordering = Ordering {
-            points: seeds.iter().map(|&i| pts[i as usize]).collect(),
-            indices: seeds
-                .iter()
-                .map(|&i| cloud.kept.parent(walk.parent(i as usize)) as u32)
-                .collect(),
-            fit_points: fit,
-            fit_noise: 0.0,
-            closed: chain.closed,
-            start: seeds
-                .first()
-                .map_or(0, |&i| cloud.kept.parent(walk.parent(i as usize))),
-            unvisited: 0,
-        };
+        let ordering = chain_ordering(cloud, walk, pts, &seeds, fit, chain.closed);
         let thin_in_chain: usize = chain
             .steps
             .iter()
@@ -679,20 +666,7 @@ fn network_curves<const D: usize>(
         let path = &all[bi].path;
         let fit: Vec<Point<D>> = path.iter().map(|&u| skel.positions[u as usize]).collect();
         let seeds: Vec<u32> = path.iter().map(|&u| skel.members[u as usize][0]).collect();
-        let ordering = Ordering {
-            points: seeds.iter().map(|&i| pts[i as usize]).collect(),
-            indices: seeds
-                .iter()
-                .map(|&i| cloud.kept.parent(walk.parent(i as usize)) as u32)
-                .collect(),
-            fit_points: fit,
-            fit_noise: 0.0,
-            closed: true,
-            start: seeds
-                .first()
-                .map_or(0, |&i| cloud.kept.parent(walk.parent(i as usize))),
-            unvisited: 0,
-        };
+        let ordering = chain_ordering(cloud, walk, pts, &seeds, fit, true);
         let thin_in: usize = path.iter().map(|&u| skel.members[u as usize].len()).sum();
         let curve = fit_curve_of(cloud, ordering, rp, thin_in.max(1))?;
         curves.push(GraphCurve {
@@ -761,6 +735,28 @@ fn assign_points<const D: usize>(
         c.point_indices = l;
     }
     Ok(noise)
+}
+
+/// The ordering of a chain of branches: its node seeds (thin points of the part, named by
+/// their input indices) and its fit points.
+fn chain_ordering<const D: usize>(
+    cloud: &CloudResult<D>,
+    walk: &Subset,
+    pts: &[Point<D>],
+    seeds: &[u32],
+    fit_points: Vec<Point<D>>,
+    closed: bool,
+) -> Ordering<D> {
+    let input = |i: u32| cloud.kept.parent(walk.parent(i as usize));
+    Ordering {
+        points: seeds.iter().map(|&i| pts[i as usize]).collect(),
+        indices: seeds.iter().map(|&i| input(i) as u32).collect(),
+        fit_points,
+        fit_noise: 0.0,
+        closed,
+        start: seeds.first().map_or(0, |&i| input(i)),
+        unvisited: 0,
+    }
 }
 
 fn mean_of<const D: usize>(points: impl Iterator<Item = Point<D>>) -> Point<D> {
