@@ -40,6 +40,7 @@
 //! `ellipse`, 0.6 but not 0.8 for `helix`, 0.4 but not 0.5 for `trefoil`, 0.5 but not 0.6 for
 //! `spiral3`, and at least 1 for `arc`.
 
+pub mod network;
 mod shapes;
 mod spine;
 #[cfg(test)]
@@ -51,6 +52,7 @@ use std::str::FromStr;
 use crate::error::{Error, Result};
 use crate::point::{add_scaled, dot, norm, scale, Point, Real};
 use crate::rng::Rng;
+pub use network::{network2, network3, Network, NetworkSynthetic, TrueCurve};
 use spine::{check_non_overlap, rejection_bound, Frames, Profile, Spine};
 
 /// A planar centre curve for [`curve2`]. See the [module docs](self) for the geometry.
