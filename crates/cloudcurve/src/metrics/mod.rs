@@ -12,11 +12,13 @@
 
 mod index;
 mod intersections;
+pub mod network;
 #[cfg(test)]
 mod tests;
 
 pub use index::{Closest, PolylineIndex};
 pub use intersections::self_intersections_2d;
+pub use network::{compare_network, NetworkScore, NodeKind};
 
 use crate::point::{dist, Point, Real};
 
