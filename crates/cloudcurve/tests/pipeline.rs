@@ -4,5 +4,6 @@ mod fuzz_lite;
 mod fuzz_regressions;
 mod indices;
 mod invariance;
+mod network;
 mod quality;
 mod refusals;

@@ -94,13 +94,13 @@ impl NetworkScore {
                 ));
             }
         }
-        if !(self.hausdorff <= max_hausdorff) {
+        if self.hausdorff.is_nan() || self.hausdorff > max_hausdorff {
             f.push(format!(
                 "Hausdorff {:.2} r > {max_hausdorff} r (fit → truth {:.2}, truth → fit {:.2})",
                 self.hausdorff, self.fit_to_truth, self.truth_to_fit
             ));
         }
-        if !(self.coverage >= min_coverage) {
+        if self.coverage.is_nan() || self.coverage < min_coverage {
             f.push(format!("coverage {:.4} < {min_coverage}", self.coverage));
         }
         if self.junctions_found < self.junctions_true {

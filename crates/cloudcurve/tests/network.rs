@@ -1,0 +1,124 @@
+//! Acceptance checks of curve-network reconstruction (`graph::reconstruct_graph`) on the
+//! generated networks (`generate::network`), scored by `metrics::compare_network`: every
+//! true curve followed by one single fitted curve over ≥ 90 % of its length (within 1.5 r);
+//! Hausdorff of all curves together ≤ 1.5 r (2.0 r with 2 % outliers); ≥ 98 % of the truth
+//! within one r; every junction and crossing found within 3 r and none invented; the number of
+//! curves right; closed curves closed.
+//!
+//! One test per network, each over 2D and 3D, 2,000 and 20,000 points, constant and 3×
+//! varying thickness, without and with 2 % outliers. The networks with junctions or
+//! crossings are ignored until `reconstruct_graph` handles them.
+
+use cloudcurve::generate::{
+    network2, network3, GenerateParams, Network, NetworkSynthetic, Thickness,
+};
+use cloudcurve::graph::{reconstruct_graph, GraphParams, NodeKind as GraphNodeKind};
+use cloudcurve::metrics::{compare_network, NodeKind};
+
+const SEED: u64 = 11;
+const OUTLIERS: f64 = 0.02;
+const MIN_COVERAGE: f64 = 0.98;
+
+/// The failures of one case, each prefixed by the case.
+fn check<const D: usize>(syn: &NetworkSynthetic<D>, case: &str, outliers: f64) -> Vec<String> {
+    let mut noisy = syn.clone();
+    noisy.add_outliers(outliers, SEED).unwrap();
+    let graph = match reconstruct_graph(&noisy.points, &GraphParams::default()) {
+        Ok(g) => g,
+        Err(e) => return vec![format!("{case}: refused: {e}")],
+    };
+    let fits: Vec<_> = graph
+        .curves
+        .iter()
+        .map(|c| (c.curve.samples.clone(), c.curve.closed))
+        .collect();
+    let nodes: Vec<_> = graph
+        .nodes
+        .iter()
+        .map(|n| {
+            let kind = match n.kind {
+                GraphNodeKind::End => NodeKind::End,
+                GraphNodeKind::Junction => NodeKind::Junction,
+                GraphNodeKind::Crossing => NodeKind::Crossing,
+            };
+            (n.position, kind)
+        })
+        .collect();
+    let score = compare_network(&fits, &nodes, syn);
+    let max_hausdorff = if outliers > 0.0 { 2.0 } else { 1.5 };
+    score
+        .failures(max_hausdorff, MIN_COVERAGE)
+        .into_iter()
+        .map(|f| format!("{case}: {f}"))
+        .collect()
+}
+
+/// Every case of one network; panics listing every failure.
+fn acceptance(kind: Network) {
+    let mut failures = Vec::new();
+    for n in [2000, 20_000] {
+        for (profile, thickness) in [
+            ("constant", Thickness::Constant),
+            ("varying 3×", Thickness::Varying { ratio: 3.0 }),
+        ] {
+            let p = GenerateParams::new()
+                .with_points(n)
+                .with_seed(SEED)
+                .with_thickness(thickness);
+            let s2 = network2(kind, &p).unwrap();
+            let s3 = network3(kind, &p).unwrap();
+            for outliers in [0.0, OUTLIERS] {
+                let case = |d: usize| format!("{kind} {d}D n={n} {profile} outliers={outliers}");
+                failures.extend(check(&s2, &case(2), outliers));
+                failures.extend(check(&s3, &case(3), outliers));
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+#[test]
+fn two_separate_curves() {
+    acceptance(Network::TwoCurves);
+}
+
+#[test]
+fn concentric_circles() {
+    acceptance(Network::ConcentricCircles);
+}
+
+#[test]
+#[ignore = "junctions: reconstruct_graph does not split a Y into branches yet"]
+fn y_junction() {
+    acceptance(Network::Y);
+}
+
+#[test]
+#[ignore = "junctions: reconstruct_graph does not split a T into bar and stem yet"]
+fn t_junction() {
+    acceptance(Network::T);
+}
+
+#[test]
+#[ignore = "crossings: reconstruct_graph does not pass through an X yet"]
+fn x_crossing() {
+    acceptance(Network::X);
+}
+
+#[test]
+#[ignore = "junctions: reconstruct_graph does not split a tree into trunk and branches yet"]
+fn tree() {
+    acceptance(Network::Tree);
+}
+
+#[test]
+#[ignore = "junctions: reconstruct_graph does not split a theta into circle and chord yet"]
+fn theta() {
+    acceptance(Network::Theta);
+}
+
+#[test]
+#[ignore = "crossings: reconstruct_graph does not close a figure eight through its crossing yet"]
+fn figure_eight() {
+    acceptance(Network::FigureEight);
+}
