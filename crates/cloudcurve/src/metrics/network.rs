@@ -208,7 +208,7 @@ fn supported<const D: usize>(truth: &NetworkSynthetic<D>, reach: Real) -> Vec<(&
 /// let nodes = [(truth.junctions[0], NodeKind::Junction)];
 /// let s = compare_network(&fitted, &nodes, &truth);
 /// assert_eq!((s.curves_followed, s.junctions_found, s.invented), (2, 1, 0));
-/// assert!(s.hausdorff < 1e-9 && s.coverage == 1.0);
+/// assert!(s.truth_to_fit < 1e-9 && s.coverage == 1.0);
 /// assert!(s.failures(1.5, 0.98).is_empty());
 /// ```
 pub fn compare_network<const D: usize>(
