@@ -41,8 +41,10 @@ pub(super) fn run<const D: usize>(
     // The part of each sample point (`u32::MAX`: a part too small to be a curve).
     let mut part_of = vec![u32::MAX; sample.len()];
     let mut part_count = 0;
+    let largest = parts.first().map_or(0, Vec::len);
+    let smallest = (params.min_part as Real).max(NOISE_PART_SHARE * largest as Real);
     for part in parts {
-        if part.len() < params.min_part {
+        if (part.len() as Real) < smallest {
             continue;
         }
         for &k in &part {
@@ -210,9 +212,25 @@ fn part_curves<const D: usize>(
     network_curves(cloud, walk, &pts, &skel, params, &rp)
 }
 
+/// Share of the median node's thin points below which a branch's nodes hold too few to be part
+/// of the band: stray points the outlier step kept, linked into a chain.
+const SPARSE_SHARE: Real = 0.2;
+
+/// Parts with fewer thin points than this share of the largest part's are noise.
+const NOISE_PART_SHARE: Real = 0.02;
+
 /// Removes, repeatedly, the branches that run from a free end to a node of degree ≥ 3 and are
-/// shorter than `spur`.
+/// shorter than `spur`, or whose nodes hold fewer than [`SPARSE_SHARE`] of the median node's
+/// thin points.
 fn prune_spurs<const D: usize>(skel: &mut Skeleton<D>, spur: Real) {
+    let typical = median_or(
+        &skel
+            .members
+            .iter()
+            .map(|m| m.len() as Real)
+            .collect::<Vec<_>>(),
+        1.0,
+    );
     loop {
         let mut removed = false;
         for b in branches(skel) {
@@ -223,7 +241,19 @@ fn prune_spurs<const D: usize>(skel: &mut Skeleton<D>, spur: Real) {
             let last = b.path[b.path.len() - 1] as usize;
             let (deg_a, deg_b) = (skel.adjacency[first].len(), skel.adjacency[last].len());
             let leaf_to_junction = (deg_a == 1 && deg_b > 2) || (deg_b == 1 && deg_a > 2);
-            if !leaf_to_junction || path_length(skel, &b.path) >= spur {
+            // A branch of stray points: its nodes hold a small share of the thin points a
+            // node of the band holds.
+            let sparse = {
+                // The branch's nodes but its junction end.
+                let own = if deg_a == 1 {
+                    &b.path[..b.path.len() - 1]
+                } else {
+                    &b.path[1..]
+                };
+                let held: usize = own.iter().map(|&u| skel.members[u as usize].len()).sum();
+                (held as Real) < SPARSE_SHARE * typical * own.len() as Real
+            };
+            if !leaf_to_junction || (path_length(skel, &b.path) >= spur && !sparse) {
                 continue;
             }
             // Cut the branch off at its junction end.
@@ -410,7 +440,6 @@ fn network_curves<const D: usize>(
         }
     }
     // Positions and pairing.
-    let cos_max = params.max_turn_degrees.to_radians().cos();
     for g in groups.iter_mut() {
         let centre = mean_of(g.nodes.iter().map(|&i| skel.positions[i as usize]));
         let lines: Vec<(Point<D>, Point<D>)> = g
@@ -434,25 +463,7 @@ fn network_curves<const D: usize>(
                 }
             })
             .collect();
-        let mut cands: Vec<(Real, usize, usize)> = Vec::new();
-        for i in 0..dirs.len() {
-            for j in i + 1..dirs.len() {
-                // Continuing from arm i into arm j turns by the angle between −dᵢ and dⱼ.
-                let c = -dot(&dirs[i], &dirs[j]);
-                if c >= cos_max {
-                    cands.push((c, i, j));
-                }
-            }
-        }
-        cands.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)).then(a.2.cmp(&b.2)));
-        let mut taken = vec![false; dirs.len()];
-        for (_, i, j) in cands {
-            if !taken[i] && !taken[j] {
-                taken[i] = true;
-                taken[j] = true;
-                g.pairs.push((i, j));
-            }
-        }
+        g.pairs = pair_arms(&dirs, params.max_turn_degrees);
     }
     // Chains of branches: from every free end or unpaired arm, then the remaining cycles.
     let arm_group = |bi: usize, at_start: bool| -> Option<(usize, usize)> {
@@ -757,6 +768,47 @@ fn chain_ordering<const D: usize>(
         start: seeds.first().map_or(0, |&i| input(i)),
         unvisited: 0,
     }
+}
+
+/// Pairs the arms (outward unit directions) of a node by smallest turn, greedily: a pair is
+/// taken when its turn is below `max_turn` degrees, or below 1.5 × `max_turn` while every
+/// other pairing of either arm turns by at least 30° more (a curve bent near the node, such as
+/// the circle of a θ, whose arms' lines turn by more than the curve does at the node).
+fn pair_arms<const D: usize>(dirs: &[Point<D>], max_turn: Real) -> Vec<(usize, usize)> {
+    let n = dirs.len();
+    // Continuing from arm i into arm j turns by the angle between −dᵢ and dⱼ.
+    let turn = |i: usize, j: usize| {
+        (-dot(&dirs[i], &dirs[j]))
+            .clamp(-1.0, 1.0)
+            .acos()
+            .to_degrees()
+    };
+    let mut cands: Vec<(Real, usize, usize)> = Vec::new();
+    for i in 0..n {
+        for j in i + 1..n {
+            cands.push((turn(i, j), i, j));
+        }
+    }
+    cands.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)).then(a.2.cmp(&b.2)));
+    let mut taken = vec![false; n];
+    let mut pairs = Vec::new();
+    for &(t, i, j) in &cands {
+        if taken[i] || taken[j] {
+            continue;
+        }
+        let clear = || {
+            cands.iter().all(|&(t2, a, b)| {
+                let shares = (a == i || a == j || b == i || b == j) && !(a == i && b == j);
+                !shares || taken[a] || taken[b] || t2 >= t + 30.0
+            })
+        };
+        if t < max_turn || (t < 1.5 * max_turn && clear()) {
+            taken[i] = true;
+            taken[j] = true;
+            pairs.push((i, j));
+        }
+    }
+    pairs
 }
 
 fn mean_of<const D: usize>(points: impl Iterator<Item = Point<D>>) -> Point<D> {
