@@ -6,8 +6,8 @@
 //! curves right; closed curves closed.
 //!
 //! One test per network, each over 2D and 3D, 2,000 and 20,000 points, constant and 3×
-//! varying thickness, without and with 2 % outliers. The networks with junctions or
-//! crossings are ignored until `reconstruct_graph` handles them.
+//! varying thickness, without and with 2 % outliers. Networks with cases that still fail are
+//! ignored, each naming what fails (QUALITY.md, "Curve networks", has the whole table).
 
 use cloudcurve::generate::{
     network2, network3, GenerateParams, Network, NetworkSynthetic, Thickness,
@@ -88,37 +88,35 @@ fn concentric_circles() {
 }
 
 #[test]
-#[ignore = "junctions: reconstruct_graph does not split a Y into branches yet"]
 fn y_junction() {
     acceptance(Network::Y);
 }
 
 #[test]
-#[ignore = "junctions: reconstruct_graph does not split a T into bar and stem yet"]
+#[ignore = "1 of 16 cases fails: 2D, 20,000 points with 2 % outliers (Hausdorff 4.2 r, coverage 0.968)"]
 fn t_junction() {
     acceptance(Network::T);
 }
 
 #[test]
-#[ignore = "crossings: reconstruct_graph does not pass through an X yet"]
+#[ignore = "varying thickness with outliers: an arm split off the crossing (3 curves for 2) in 3 of 16 cases"]
 fn x_crossing() {
     acceptance(Network::X);
 }
 
 #[test]
-#[ignore = "junctions: reconstruct_graph does not split a tree into trunk and branches yet"]
+#[ignore = "thin ends of 3×-varying branches and one 20,000-point case: a branch followed over 55–70 %, Hausdorff up to 7 r"]
 fn tree() {
     acceptance(Network::Tree);
 }
 
 #[test]
-#[ignore = "junctions: reconstruct_graph does not split a theta into circle and chord yet"]
+#[ignore = "3D with varying thickness: Hausdorff 1.9–2.3 r, coverage 0.94–0.97 near the junctions"]
 fn theta() {
     acceptance(Network::Theta);
 }
 
 #[test]
-#[ignore = "crossings: reconstruct_graph does not close a figure eight through its crossing yet"]
 fn figure_eight() {
     acceptance(Network::FigureEight);
 }
