@@ -58,6 +58,7 @@ mod atomic_write;
 mod cad;
 mod dxf;
 mod error;
+pub mod graph_json;
 mod iges;
 mod json_parts;
 mod lines;

@@ -2,11 +2,11 @@
 
 use super::json_parts::{Curve, Points};
 use crate::point::Real;
-use crate::reconstruct::{CloudParams, CurveParams, Reconstruction};
+use crate::reconstruct::{CloudParams, CloudResult, CurveParams, Reconstruction};
 use crate::subset::Subset;
 use serde::ser::{SerializeSeq, Serializer};
 use serde::Serialize;
-use serde_json::{json, Value};
+use serde_json::{json, Map, Value};
 
 /// Version of the result format.
 pub const RESULT_VERSION: u32 = 1;
@@ -95,37 +95,56 @@ struct Document<'a, const D: usize> {
 /// so bindings can offer it without serialising the whole result.
 pub fn diagnostics<const D: usize>(rec: &Reconstruction<D>) -> Value {
     let (cloud, one) = (&rec.cloud, &rec.curve);
+    let mut out = cloud_diagnostics(cloud);
+    out.insert(
+        "ordering".into(),
+        json!({
+            "start": one.ordering.start,
+            "ordered_points": one.ordering.points.len(),
+            "unvisited_thin_points": one.ordering.unvisited,
+            "closed_detected": one.ordering.closed,
+        }),
+    );
+    out.insert(
+        "fit".into(),
+        json!({
+            "control_points": one.fit.control_points,
+            "max_error": one.fit.max_error,
+            "rms_error": one.fit.rms_error,
+            "mean_error": one.fit.mean_error,
+            "tolerance_met": one.fit.tolerance_met,
+        }),
+    );
+    Value::Object(out)
+}
+
+/// The diagnostics of the cloud-wide stages, shared by every document: `outliers` (with the
+/// indices of the rejected input points), `passes`, `spacing`, `half_thickness_estimate`.
+pub(crate) fn cloud_diagnostics<const D: usize>(cloud: &CloudResult<D>) -> Map<String, Value> {
     let passes: Vec<Value> = cloud
         .thinning
         .passes
         .iter()
         .map(|p| serde_json::to_value(p).unwrap_or(Value::Null))
         .collect();
-    json!({
-        "outliers": {
+    let mut out = Map::new();
+    out.insert(
+        "outliers".into(),
+        json!({
             "applied": cloud.outliers.applied,
             "rejected": cloud.outliers.rejected.len(),
             "median_kth_distance": cloud.outliers.median_distance,
             "threshold": if cloud.outliers.applied { Some(cloud.outliers.threshold) } else { None },
             "rejected_indices": &cloud.outliers.rejected,
-        },
-        "passes": passes,
-        "spacing": cloud.thinning.spacing,
-        "half_thickness_estimate": cloud.thinning.half_thickness,
-        "ordering": {
-            "start": one.ordering.start,
-            "ordered_points": one.ordering.points.len(),
-            "unvisited_thin_points": one.ordering.unvisited,
-            "closed_detected": one.ordering.closed,
-        },
-        "fit": {
-            "control_points": one.fit.control_points,
-            "max_error": one.fit.max_error,
-            "rms_error": one.fit.rms_error,
-            "mean_error": one.fit.mean_error,
-            "tolerance_met": one.fit.tolerance_met,
-        },
-    })
+        }),
+    );
+    out.insert("passes".into(), Value::Array(passes));
+    out.insert("spacing".into(), json!(cloud.thinning.spacing));
+    out.insert(
+        "half_thickness_estimate".into(),
+        json!(cloud.thinning.half_thickness),
+    );
+    out
 }
 
 /// The `parameters` object of the [`to_json`] document on its own: every value the cloud's
