@@ -75,6 +75,27 @@ impl CurveFormat {
             CurveFormat::Step => super::write_step(w, curve, header),
         }
     }
+
+    /// Writes several curves into one file in this format:
+    /// [`write_dxf_curves`](super::write_dxf_curves) (one `SPLINE` each),
+    /// [`write_iges_curves`](super::write_iges_curves) (one entity 126 each) or
+    /// [`write_step_curves`](super::write_step_curves) (one `B_SPLINE_CURVE_WITH_KNOTS`
+    /// each). One curve gives the bytes of [`write`](Self::write).
+    ///
+    /// # Errors
+    /// Any error of `w`; [`io::ErrorKind::InvalidInput`] for no curves.
+    pub fn write_curves<const D: usize>(
+        self,
+        w: &mut dyn Write,
+        curves: &[BSpline<D>],
+        header: &CadHeader,
+    ) -> io::Result<()> {
+        match self {
+            CurveFormat::Dxf => super::write_dxf_curves(w, curves, header),
+            CurveFormat::Iges => super::write_iges_curves(w, curves, header),
+            CurveFormat::Step => super::write_step_curves(w, curves, header),
+        }
+    }
 }
 
 /// The header fields of a CAD file, besides the curve itself.
@@ -280,6 +301,23 @@ impl CadCurve {
         }
     }
 
+    /// The bounding box of all `curves` (`min`, `max`; the other fields unused), `None` for
+    /// none.
+    pub fn union_box(curves: &[CadCurve]) -> Option<BoundingBox> {
+        let first = curves.first()?;
+        let mut b = BoundingBox {
+            min: first.min,
+            max: first.max,
+        };
+        for c in &curves[1..] {
+            for k in 0..3 {
+                b.min[k] = b.min[k].min(c.min[k]);
+                b.max[k] = b.max[k].max(c.max[k]);
+            }
+        }
+        Some(b)
+    }
+
     /// Length of the control points' bounding-box diagonal.
     pub fn extent(&self) -> Real {
         dist(&self.min, &self.max)
@@ -298,6 +336,19 @@ impl CadCurve {
             }
         }
         (values, counts)
+    }
+}
+
+/// The bounding box of several curves' control points.
+pub(crate) struct BoundingBox {
+    pub min: [Real; 3],
+    pub max: [Real; 3],
+}
+
+impl BoundingBox {
+    /// Length of the diagonal.
+    pub fn extent(&self) -> Real {
+        dist(&self.min, &self.max)
     }
 }
 
@@ -567,5 +618,116 @@ mod tests {
                 "{e}"
             );
         }
+    }
+
+    /// Two straight segments, the second in 3D above the first.
+    fn two_segments() -> [BSpline<3>; 2] {
+        let knots = vec![0.0, 0.0, 1.0, 1.0];
+        [
+            BSpline::new(
+                1,
+                knots.clone(),
+                vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0]],
+                false,
+            )
+            .unwrap(),
+            BSpline::new(1, knots, vec![[0.0, 1.0, 2.0], [0.5, 3.0, 2.0]], false).unwrap(),
+        ]
+    }
+
+    fn written(format: CurveFormat, curves: &[BSpline<3>]) -> String {
+        let mut out = Vec::new();
+        format
+            .write_curves(&mut out, curves, &CadHeader::new("two"))
+            .unwrap();
+        String::from_utf8(out).unwrap()
+    }
+
+    #[test]
+    fn one_curve_of_write_curves_is_the_bytes_of_write() {
+        let c = closed_3d_test_curve();
+        for format in [CurveFormat::Dxf, CurveFormat::Iges, CurveFormat::Step] {
+            let mut one = Vec::new();
+            format.write(&mut one, &c, &CadHeader::new("two")).unwrap();
+            assert_eq!(
+                String::from_utf8(one).unwrap(),
+                written(format, &[c.clone()])
+            );
+            let e = format
+                .write_curves::<3>(&mut Vec::new(), &[], &CadHeader::default())
+                .unwrap_err();
+            assert_eq!(e.kind(), io::ErrorKind::InvalidInput);
+        }
+    }
+
+    #[test]
+    fn dxf_with_two_splines() {
+        let text = written(CurveFormat::Dxf, &two_segments());
+        assert_eq!(text.matches("\n  0\nSPLINE\n").count(), 2);
+        // Extents over both curves.
+        assert!(text.contains("$EXTMIN\n 10\n0.0\n 20\n0.0\n 30\n0.0\n"));
+        assert!(text.contains("$EXTMAX\n 10\n1.0\n 20\n3.0\n 30\n2.0\n"));
+        // Distinct handles.
+        let lines: Vec<&str> = text.lines().collect();
+        let handles: Vec<&str> = lines
+            .windows(4)
+            .filter(|w| w[0] == "  0" && w[1] == "SPLINE" && w[2] == "  5")
+            .map(|w| w[3])
+            .collect();
+        assert_eq!(handles.len(), 2);
+        assert_ne!(handles[0], handles[1]);
+    }
+
+    #[test]
+    fn iges_with_two_entities() {
+        let text = written(CurveFormat::Iges, &two_segments());
+        assert!(text.lines().all(|l| l.len() == 80));
+        let section = |c: &str| -> Vec<&str> { text.lines().filter(|l| &l[72..73] == c).collect() };
+        let (d, p) = (section("D"), section("P"));
+        assert_eq!(d.len(), 4);
+        // Each entity's directory entry points at its first parameter line, and each
+        // parameter line back at its entry.
+        let first: Vec<usize> = [d[0], d[2]]
+            .iter()
+            .map(|l| l[8..16].trim().parse().unwrap())
+            .collect();
+        let count: Vec<usize> = [d[1], d[3]]
+            .iter()
+            .map(|l| l[24..32].trim().parse().unwrap())
+            .collect();
+        assert_eq!(first[0], 1);
+        assert_eq!(first[1], 1 + count[0]);
+        assert_eq!(count[0] + count[1], p.len());
+        for (i, l) in p.iter().enumerate() {
+            let owner: usize = l[64..72].trim().parse().unwrap();
+            assert_eq!(owner, if i < count[0] { 1 } else { 3 });
+            assert_eq!(l[73..].trim().parse::<usize>().unwrap(), i + 1);
+        }
+        assert!(p[count[0]].starts_with("126,1,1,0,0,1,0,0.0,0.0,1.0,1.0,1.0,1.0,0.0,1.0,2.0,"));
+        let t = text.lines().last().unwrap();
+        assert!(
+            t.starts_with(&format!("S      1G      3D      4P{:>7}", p.len())),
+            "{t}"
+        );
+    }
+
+    #[test]
+    fn step_with_two_curves_exactly() {
+        let text = written(CurveFormat::Step, &two_segments());
+        let data = text.split("DATA;\n").nth(1).unwrap();
+        let want = "\
+#15=GEOMETRICALLY_BOUNDED_WIREFRAME_SHAPE_REPRESENTATION('curve',(#16),#14);
+#16=GEOMETRIC_CURVE_SET('',(#17,#20));
+#17=B_SPLINE_CURVE_WITH_KNOTS('curve1',1,(#18,#19),.UNSPECIFIED.,.F.,.U.,(2,2),(0.0,1.0),.UNSPECIFIED.);
+#18=CARTESIAN_POINT('',(0.0,0.0,0.0));
+#19=CARTESIAN_POINT('',(1.0,0.0,0.0));
+#20=B_SPLINE_CURVE_WITH_KNOTS('curve2',1,(#21,#22),.UNSPECIFIED.,.F.,.U.,(2,2),(0.0,1.0),.UNSPECIFIED.);
+#21=CARTESIAN_POINT('',(0.0,1.0,2.0));
+#22=CARTESIAN_POINT('',(0.5,3.0,2.0));
+ENDSEC;
+END-ISO-10303-21;
+";
+        let tail = &data[data.find("#15=").unwrap()..];
+        assert_eq!(tail, want);
     }
 }

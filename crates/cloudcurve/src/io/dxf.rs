@@ -126,9 +126,33 @@ pub fn write_dxf<const D: usize>(
     curve: &BSpline<D>,
     header: &CadHeader,
 ) -> io::Result<()> {
-    let c = CadCurve::new(curve);
+    write_dxf_curves(w, std::slice::from_ref(curve), header)
+}
+
+/// Writes several curves into one DXF drawing, one `SPLINE` entity each in the given order,
+/// as [`write_dxf`] writes one (the same bytes for a single curve); the extents and the
+/// viewport cover them all.
+///
+/// # Errors
+/// Any error of `w`; [`io::ErrorKind::InvalidInput`] for no curves.
+pub fn write_dxf_curves<const D: usize>(
+    w: &mut dyn Write,
+    curves: &[BSpline<D>],
+    header: &CadHeader,
+) -> io::Result<()> {
+    let all: Vec<CadCurve> = curves.iter().map(CadCurve::new).collect();
+    let Some(c) = CadCurve::union_box(&all) else {
+        return Err(io::Error::new(
+            io::ErrorKind::InvalidInput,
+            "no curves to write",
+        ));
+    };
+    let size: usize = all
+        .iter()
+        .map(|c| c.knots.len() + 3 * c.control_points.len())
+        .sum();
     let mut t = Tags {
-        out: Vec::with_capacity(200 + c.knots.len() + 3 * c.control_points.len()),
+        out: Vec::with_capacity(200 + size),
         next_handle: 0x10,
     };
     t.tag(999, ascii_field(&header.description, 250));
@@ -258,30 +282,32 @@ pub fn write_dxf<const D: usize>(
     t.tag(0, "ENDSEC");
 
     t.section("ENTITIES");
-    let h = t.handle();
-    t.tag(0, "SPLINE");
-    t.tag(5, h);
-    t.tag(330, model.as_str());
-    t.tag(100, "AcDbEntity");
-    t.tag(8, "0");
-    t.tag(100, "AcDbSpline");
-    if let Some(n) = c.normal {
-        t.point(210, n);
-    }
-    t.int(70, if c.normal.is_some() { PLANAR } else { 0 });
-    t.int(71, c.degree as i64);
-    t.int(72, c.knots.len() as i64);
-    t.int(73, c.control_points.len() as i64);
-    t.int(74, 0);
-    let (first, last) = (c.knots[0], c.knots[c.knots.len() - 1]);
-    let knot_scale = (last - first).max(first.abs()).max(last.abs());
-    t.real(42, 1e-12 * knot_scale);
-    t.real(43, 1e-10);
-    for &k in &c.knots {
-        t.real(40, k);
-    }
-    for &p in &c.control_points {
-        t.point(10, p);
+    for c in &all {
+        let h = t.handle();
+        t.tag(0, "SPLINE");
+        t.tag(5, h);
+        t.tag(330, model.as_str());
+        t.tag(100, "AcDbEntity");
+        t.tag(8, "0");
+        t.tag(100, "AcDbSpline");
+        if let Some(n) = c.normal {
+            t.point(210, n);
+        }
+        t.int(70, if c.normal.is_some() { PLANAR } else { 0 });
+        t.int(71, c.degree as i64);
+        t.int(72, c.knots.len() as i64);
+        t.int(73, c.control_points.len() as i64);
+        t.int(74, 0);
+        let (first, last) = (c.knots[0], c.knots[c.knots.len() - 1]);
+        let knot_scale = (last - first).max(first.abs()).max(last.abs());
+        t.real(42, 1e-12 * knot_scale);
+        t.real(43, 1e-10);
+        for &k in &c.knots {
+            t.real(40, k);
+        }
+        for &p in &c.control_points {
+            t.point(10, p);
+        }
     }
     t.tag(0, "ENDSEC");
 

@@ -95,7 +95,28 @@ pub fn write_iges<const D: usize>(
     curve: &BSpline<D>,
     header: &CadHeader,
 ) -> io::Result<()> {
-    let c = CadCurve::new(curve);
+    write_iges_curves(w, std::slice::from_ref(curve), header)
+}
+
+/// Writes several curves into one IGES file, one entity 126 each in the given order (two
+/// Directory Entry lines each, their Parameter Data one after the other), as [`write_iges`]
+/// writes one (the same bytes for a single curve); the maximum coordinate and the resolution
+/// of the Global section cover them all.
+///
+/// # Errors
+/// Any error of `w`; [`io::ErrorKind::InvalidInput`] for no curves.
+pub fn write_iges_curves<const D: usize>(
+    w: &mut dyn Write,
+    curves: &[BSpline<D>],
+    header: &CadHeader,
+) -> io::Result<()> {
+    let all: Vec<CadCurve> = curves.iter().map(CadCurve::new).collect();
+    let Some(bounds) = CadCurve::union_box(&all) else {
+        return Err(io::Error::new(
+            io::ErrorKind::InvalidInput,
+            "no curves to write",
+        ));
+    };
 
     let description = ascii_field(&header.description, usize::MAX);
     let mut start: Vec<String> = description
@@ -107,12 +128,11 @@ pub fn write_iges<const D: usize>(
         start.push(String::new());
     }
 
-    let max_coordinate = c
-        .control_points
+    let max_coordinate = all
         .iter()
-        .flatten()
+        .flat_map(|c| c.control_points.iter().flatten())
         .fold(0.0_f64, |m, x| m.max(x.abs()));
-    let extent = c.extent();
+    let extent = bounds.extent();
     let resolution = if extent > 0.0 { 1e-9 * extent } else { 1e-9 };
     let product = if header.file_name.is_empty() {
         "curve"
@@ -148,24 +168,30 @@ pub fn write_iges<const D: usize>(
     ];
     let global = pack(&global, DATA_COLUMNS);
 
-    let k = c.control_points.len() - 1;
-    let mut parameters: Vec<String> = vec![
-        "126".into(),
-        k.to_string(),
-        c.degree.to_string(),
-        u8::from(c.normal.is_some()).to_string(),
-        u8::from(c.closed).to_string(),
-        "1".into(),
-        "0".into(),
-    ];
-    parameters.extend(c.knots.iter().map(|&t| real(t)));
-    parameters.extend((0..=k).map(|_| real(1.0)));
-    parameters.extend(c.control_points.iter().flatten().map(|&x| real(x)));
-    let (u0, u1) = curve.domain();
-    parameters.push(real(u0));
-    parameters.push(real(u1));
-    parameters.extend(c.normal.unwrap_or([0.0; 3]).iter().map(|&x| real(x)));
-    let parameters = pack(&parameters, PARAMETER_COLUMNS);
+    let parameters: Vec<Vec<String>> = all
+        .iter()
+        .zip(curves)
+        .map(|(c, curve)| {
+            let k = c.control_points.len() - 1;
+            let mut fields: Vec<String> = vec![
+                "126".into(),
+                k.to_string(),
+                c.degree.to_string(),
+                u8::from(c.normal.is_some()).to_string(),
+                u8::from(c.closed).to_string(),
+                "1".into(),
+                "0".into(),
+            ];
+            fields.extend(c.knots.iter().map(|&t| real(t)));
+            fields.extend((0..=k).map(|_| real(1.0)));
+            fields.extend(c.control_points.iter().flatten().map(|&x| real(x)));
+            let (u0, u1) = curve.domain();
+            fields.push(real(u0));
+            fields.push(real(u1));
+            fields.extend(c.normal.unwrap_or([0.0; 3]).iter().map(|&x| real(x)));
+            pack(&fields, PARAMETER_COLUMNS)
+        })
+        .collect();
 
     for (i, s) in start.iter().enumerate() {
         line(w, s, 'S', i + 1)?;
@@ -174,33 +200,51 @@ pub fn write_iges<const D: usize>(
         line(w, g, 'G', i + 1)?;
     }
     let field = |s: &str| format!("{s:>8}");
-    let de1: String = ["126", "1", "0", "0", "0", "0", "0", "0", "00000000"]
-        .map(field)
-        .concat();
-    let de2: String = [
-        "126".to_string(),
-        "0".into(),
-        "0".into(),
-        parameters.len().to_string(),
-        "0".into(),
-        String::new(),
-        String::new(),
-        "B-SPLINE".into(),
-        "0".into(),
-    ]
-    .map(|s| field(&s))
-    .concat();
-    line(w, &de1, 'D', 1)?;
-    line(w, &de2, 'D', 2)?;
+    let mut first_line = 1;
     for (i, p) in parameters.iter().enumerate() {
-        line(w, &format!("{p:<64}{:>8}", 1), 'P', i + 1)?;
+        let de1: String = [
+            "126".to_string(),
+            first_line.to_string(),
+            "0".into(),
+            "0".into(),
+            "0".into(),
+            "0".into(),
+            "0".into(),
+            "0".into(),
+            "00000000".into(),
+        ]
+        .map(|s| field(&s))
+        .concat();
+        let de2: String = [
+            "126".to_string(),
+            "0".into(),
+            "0".into(),
+            p.len().to_string(),
+            "0".into(),
+            String::new(),
+            String::new(),
+            "B-SPLINE".into(),
+            "0".into(),
+        ]
+        .map(|s| field(&s))
+        .concat();
+        line(w, &de1, 'D', 2 * i + 1)?;
+        line(w, &de2, 'D', 2 * i + 2)?;
+        first_line += p.len();
+    }
+    let mut sequence = 1;
+    for (i, p) in parameters.iter().enumerate() {
+        for data in p {
+            line(w, &format!("{data:<64}{:>8}", 2 * i + 1), 'P', sequence)?;
+            sequence += 1;
+        }
     }
     let terminate = format!(
         "S{:>7}G{:>7}D{:>7}P{:>7}",
         start.len(),
         global.len(),
-        2,
-        parameters.len()
+        2 * parameters.len(),
+        sequence - 1
     );
     line(w, &terminate, 'T', 1)
 }

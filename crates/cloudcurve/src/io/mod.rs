@@ -78,11 +78,11 @@ use crate::point::{points_from_flat, Point, Real};
 
 pub use atomic_write::{stop_writes, write_atomic, write_files_atomic};
 pub use cad::{clamped_form, CadHeader, CurveFormat, CURVE_EXTENSIONS};
-pub use dxf::write_dxf;
+pub use dxf::{write_dxf, write_dxf_curves};
 pub use error::{ReadError, ReadErrorKind};
-pub use iges::write_iges;
+pub use iges::{write_iges, write_iges_curves};
 pub use mesh::{write_mesh_obj, write_mesh_ply, write_mesh_stl, MeshFormat};
-pub use step::write_step;
+pub use step::{write_step, write_step_curves};
 pub use write::{
     write_points_ply, write_points_xyz, write_polyline_obj, write_polyline_ply, write_samples_csv,
 };

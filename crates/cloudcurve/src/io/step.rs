@@ -55,9 +55,30 @@ pub fn write_step<const D: usize>(
     curve: &BSpline<D>,
     header: &CadHeader,
 ) -> io::Result<()> {
-    let c = CadCurve::new(curve);
+    write_step_curves(w, std::slice::from_ref(curve), header)
+}
+
+/// Writes several curves into one STEP file, one `B_SPLINE_CURVE_WITH_KNOTS` each (named
+/// `curve1`, `curve2`, … in the given order) in the one `GEOMETRIC_CURVE_SET`, as
+/// [`write_step`] writes one (the same bytes for a single curve, named `curve`); the
+/// uncertainty covers them all.
+///
+/// # Errors
+/// Any error of `w`; [`io::ErrorKind::InvalidInput`] for no curves.
+pub fn write_step_curves<const D: usize>(
+    w: &mut dyn Write,
+    curves: &[BSpline<D>],
+    header: &CadHeader,
+) -> io::Result<()> {
+    let all: Vec<CadCurve> = curves.iter().map(CadCurve::new).collect();
+    let Some(bounds) = CadCurve::union_box(&all) else {
+        return Err(io::Error::new(
+            io::ErrorKind::InvalidInput,
+            "no curves to write",
+        ));
+    };
     let (y, mo, d, h, mi, s) = utc_date(header.timestamp.unwrap_or(0));
-    let extent = c.extent();
+    let extent = bounds.extent();
     let uncertainty = if extent > 0.0 { 1e-9 * extent } else { 1e-9 };
 
     writeln!(w, "ISO-10303-21;\nHEADER;")?;
@@ -96,30 +117,47 @@ pub fn write_step<const D: usize>(
          GLOBAL_UNIT_ASSIGNED_CONTEXT((#10,#11,#12))REPRESENTATION_CONTEXT('',''))"
             .into(),
         "GEOMETRICALLY_BOUNDED_WIREFRAME_SHAPE_REPRESENTATION('curve',(#16),#14)".into(),
-        "GEOMETRIC_CURVE_SET('',(#17))".into(),
     ];
+    // Each curve's entity, then its control points.
+    let mut ids = Vec::with_capacity(all.len());
+    let mut next = fixed.len() + 2;
+    for c in &all {
+        ids.push(next);
+        next += 1 + c.control_points.len();
+    }
+    let mut fixed = fixed.to_vec();
+    fixed.push(format!(
+        "GEOMETRIC_CURVE_SET('',{})",
+        list(ids.iter().map(|id| format!("#{id}")))
+    ));
     for (i, e) in fixed.iter().enumerate() {
         writeln!(w, "#{}={e};", i + 1)?;
     }
-    let first_point = fixed.len() + 2;
-    let points = list((0..c.control_points.len()).map(|i| format!("#{}", first_point + i)));
-    let (values, counts) = c.knot_multiplicities();
-    writeln!(
-        w,
-        "#{}=B_SPLINE_CURVE_WITH_KNOTS('curve',{},{points},.UNSPECIFIED.,{},.U.,{},{},.UNSPECIFIED.);",
-        fixed.len() + 1,
-        c.degree,
-        if c.closed { ".T." } else { ".F." },
-        list(counts.iter().map(|m| m.to_string())),
-        list(values.iter().map(|&t| real(t))),
-    )?;
-    for (i, p) in c.control_points.iter().enumerate() {
+    for (i, (c, &id)) in all.iter().zip(&ids).enumerate() {
+        let name = if all.len() == 1 {
+            "curve".to_string()
+        } else {
+            format!("curve{}", i + 1)
+        };
+        let first_point = id + 1;
+        let points = list((0..c.control_points.len()).map(|i| format!("#{}", first_point + i)));
+        let (values, counts) = c.knot_multiplicities();
         writeln!(
             w,
-            "#{}=CARTESIAN_POINT('',{});",
-            first_point + i,
-            list(p.iter().map(|&x| real(x)))
+            "#{id}=B_SPLINE_CURVE_WITH_KNOTS('{name}',{},{points},.UNSPECIFIED.,{},.U.,{},{},.UNSPECIFIED.);",
+            c.degree,
+            if c.closed { ".T." } else { ".F." },
+            list(counts.iter().map(|m| m.to_string())),
+            list(values.iter().map(|&t| real(t))),
         )?;
+        for (i, p) in c.control_points.iter().enumerate() {
+            writeln!(
+                w,
+                "#{}=CARTESIAN_POINT('',{});",
+                first_point + i,
+                list(p.iter().map(|&x| real(x)))
+            )?;
+        }
     }
     writeln!(w, "ENDSEC;\nEND-ISO-10303-21;")
 }
