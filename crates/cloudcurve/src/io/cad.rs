@@ -318,11 +318,6 @@ impl CadCurve {
         Some(b)
     }
 
-    /// Length of the control points' bounding-box diagonal.
-    pub fn extent(&self) -> Real {
-        dist(&self.min, &self.max)
-    }
-
     /// The distinct knots and their multiplicities.
     pub fn knot_multiplicities(&self) -> (Vec<Real>, Vec<usize>) {
         let mut values: Vec<Real> = Vec::new();

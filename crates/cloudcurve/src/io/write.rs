@@ -132,6 +132,46 @@ pub fn write_polyline_ply<const D: usize>(
     Ok(())
 }
 
+/// Writes several polylines into one ASCII PLY file: all their vertices (polyline after
+/// polyline), then one `edge` element with each polyline's edges (0-based indices into the
+/// common vertex list), as [`write_polyline_ply`] writes one (the same bytes for a single
+/// polyline).
+///
+/// Each polyline is `(points, closed)`; a closed one (with at least 3 points) gets an edge
+/// from its last point back to its first. Each line of `comment` becomes a `comment` header
+/// line.
+///
+/// # Errors
+/// Any error of `w`.
+pub fn write_polylines_ply<const D: usize>(
+    w: &mut dyn Write,
+    polylines: &[(&[Point<D>], bool)],
+    comment: &str,
+) -> io::Result<()> {
+    const { assert_2d_or_3d::<D>() };
+    let vertices: usize = polylines.iter().map(|(p, _)| p.len()).sum();
+    ply_vertex_header(w, vertices, comment)?;
+    let count: usize = polylines
+        .iter()
+        .map(|&(p, closed)| edges(p.len(), closed).count())
+        .sum();
+    writeln!(
+        w,
+        "element edge {count}\nproperty int vertex1\nproperty int vertex2\nend_header"
+    )?;
+    for (p, _) in polylines {
+        vertex_lines(w, "", p)?;
+    }
+    let mut offset = 0;
+    for &(p, closed) in polylines {
+        for (a, b) in edges(p.len(), closed) {
+            writeln!(w, "{} {}", offset + a, offset + b)?;
+        }
+        offset += p.len();
+    }
+    Ok(())
+}
+
 /// Writes a polyline as Wavefront OBJ: one `v x y z` line a point (`z = 0` for 2D) and one
 /// `l` line through all of them (1-based), repeating the first index when `closed` (with
 /// at least 3 points). Fewer than 2 points give no `l` line.
@@ -224,6 +264,24 @@ mod tests {
             text(|w| write_points_ply(w, &[[1.0, 2.0]], "made by\ncloudcurve")),
             "ply\nformat ascii 1.0\ncomment made by\ncomment cloudcurve\nelement vertex 1\n\
              property double x\nproperty double y\nproperty double z\nend_header\n1.0 2.0 0.0\n"
+        );
+    }
+
+    #[test]
+    fn ply_polylines_share_one_vertex_list() {
+        let open: [[Real; 2]; 2] = [[0.0, 0.0], [1.0, 0.5]];
+        let triangle = [[2.0, 0.0], [3.0, 0.0], [3.0, 1.0]];
+        assert_eq!(
+            text(|w| write_polylines_ply(w, &[(&open, false), (&triangle, true)], "two")),
+            "ply\nformat ascii 1.0\ncomment two\nelement vertex 5\nproperty double x\n\
+             property double y\nproperty double z\nelement edge 4\nproperty int vertex1\n\
+             property int vertex2\nend_header\n0.0 0.0 0.0\n1.0 0.5 0.0\n2.0 0.0 0.0\n\
+             3.0 0.0 0.0\n3.0 1.0 0.0\n0 1\n2 3\n3 4\n4 2\n"
+        );
+        let one = text(|w| write_polyline_ply(w, &triangle, true, "c"));
+        assert_eq!(
+            text(|w| write_polylines_ply(w, &[(&triangle, true)], "c")),
+            one
         );
     }
 
