@@ -27,6 +27,7 @@
 //!
 //! Not in the paper, which assumes one curve per cloud.
 
+mod figure;
 mod skeleton;
 mod topology;
 

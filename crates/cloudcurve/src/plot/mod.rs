@@ -26,6 +26,9 @@
 //!
 //! # What is drawn
 //!
+//! A network of curves is drawn with [`Figure::curves`] (one colour each) and
+//! [`Figure::markers`] (its ends, junctions and crossings); the legend counts them.
+//!
 //! * **2D** (`D == 2`): one panel with equal axis scale (a circle looks round), ticks on
 //!   1-2-5 steps with labels, a scale bar, a legend of the layers present with their counts,
 //!   and the title and subtitle. The y axis points up. The figure is 900 px wide; its height
@@ -93,6 +96,41 @@ pub struct Figure<'a, const D: usize> {
     /// Whether the curve is closed: the curve, the ordered points' line and the control
     /// polygon are then drawn closed (the true centre curve is drawn as given).
     pub closed: bool,
+    /// Several curves (a curve network): each a polyline in its own colour, the colours
+    /// taken in turn from a palette of ten.
+    pub curves: Vec<PlotCurve<'a, D>>,
+    /// Marked points (the nodes of a network), drawn on top of everything: ends as rings,
+    /// junctions as squares, crossings as diamonds.
+    pub markers: Vec<Marker<D>>,
+}
+
+/// One curve of [`Figure::curves`].
+#[derive(Debug, Clone, Copy)]
+pub struct PlotCurve<'a, const D: usize> {
+    /// Its samples, in order.
+    pub samples: &'a [Point<D>],
+    /// Whether it is drawn closed.
+    pub closed: bool,
+}
+
+/// What a [`Marker`] marks, and so how it is drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MarkerKind {
+    /// A free end: a ring.
+    End,
+    /// A junction: a filled square.
+    Junction,
+    /// A crossing: a filled diamond.
+    Crossing,
+}
+
+/// A marked point of [`Figure::markers`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Marker<const D: usize> {
+    /// Where it is.
+    pub position: Point<D>,
+    /// What it marks.
+    pub kind: MarkerKind,
 }
 
 impl<'a, const D: usize> Figure<'a, D> {
@@ -108,6 +146,8 @@ impl<'a, const D: usize> Figure<'a, D> {
             control_polygon: None,
             truth: None,
             closed: false,
+            curves: Vec::new(),
+            markers: Vec::new(),
         }
     }
 
@@ -156,6 +196,18 @@ impl<'a, const D: usize> Figure<'a, D> {
     /// Marks the curve as closed (or open).
     pub fn with_closed(mut self, closed: bool) -> Self {
         self.closed = closed;
+        self
+    }
+
+    /// Sets the curves of a network, each drawn in its own colour.
+    pub fn with_curves(mut self, curves: Vec<PlotCurve<'a, D>>) -> Self {
+        self.curves = curves;
+        self
+    }
+
+    /// Sets the marked points (the nodes of a network).
+    pub fn with_markers(mut self, markers: Vec<Marker<D>>) -> Self {
+        self.markers = markers;
         self
     }
 }

@@ -6,7 +6,7 @@ use ::svg::node::element::{Circle, Group, Line, Path, Rectangle, Text, Title};
 use ::svg::Document;
 
 use super::scale::{count, label, nice_ceil, nice_floor, ordinal, push_px, px, ticks};
-use super::{Figure, MAX_DRAWN_CURVE_SAMPLES, MAX_DRAWN_POINTS};
+use super::{Figure, MarkerKind, MAX_DRAWN_CURVE_SAMPLES, MAX_DRAWN_POINTS};
 use crate::point::Point;
 
 /// A point lifted to three coordinates (the third is 0 unless `D == 3`).
@@ -24,6 +24,12 @@ const CONTROL: &str = "#6a3d9a";
 const TRUTH: &str = "#238b45";
 const AXIS: &str = "#444444";
 const GRID: &str = "#ececec";
+const MARKER: &str = "#111111";
+/// Colours of the curves of a network, in turn (Tableau 10 without its grey).
+const PALETTE: [&str; 9] = [
+    "#4e79a7", "#e15759", "#59a14f", "#f28e2b", "#b07aa1", "#76b7b2", "#edc948", "#ff9da7",
+    "#9c755f",
+];
 
 /// The coordinates of `p` if all of them are finite.
 fn lift<const D: usize>(p: &Point<D>) -> Option<P3> {
@@ -123,6 +129,10 @@ struct Layers {
     control: Option<Lines>,
     truth: Option<Lines>,
     closed: bool,
+    /// The curves of a network, each with whether it is closed.
+    curves: Vec<(Lines, bool)>,
+    /// The finite markers.
+    markers: Vec<(P3, MarkerKind)>,
 }
 
 impl Layers {
@@ -137,6 +147,16 @@ impl Layers {
                 .map(|c| Lines::new(c, MAX_DRAWN_CURVE_SAMPLES)),
             truth: f.truth.map(|t| Lines::new(t, MAX_DRAWN_CURVE_SAMPLES)),
             closed: f.closed,
+            curves: f
+                .curves
+                .iter()
+                .map(|c| (Lines::new(c.samples, MAX_DRAWN_CURVE_SAMPLES), c.closed))
+                .collect(),
+            markers: f
+                .markers
+                .iter()
+                .filter_map(|m| lift(&m.position).map(|p| (p, m.kind)))
+                .collect(),
         }
     }
 
@@ -149,6 +169,8 @@ impl Layers {
             .chain(self.curve.points())
             .chain(self.control.iter().flat_map(|c| c.points()))
             .chain(self.truth.iter().flat_map(|t| t.points()))
+            .chain(self.curves.iter().flat_map(|(c, _)| c.points()))
+            .chain(self.markers.iter().map(|(p, _)| p))
     }
 }
 
@@ -162,6 +184,8 @@ enum Symbol {
     Curve,
     Control,
     Truth,
+    Curves,
+    Marker(MarkerKind),
 }
 
 struct Entry {
@@ -229,6 +253,31 @@ fn legend_entries(l: &Layers) -> Vec<Entry> {
         let n = note(t.stride, t.skipped);
         push(Symbol::Truth, format!("true centre curve{n}"));
     }
+    if !l.curves.is_empty() {
+        let n = l.curves.len();
+        let closed = l.curves.iter().filter(|(_, c)| *c).count();
+        let closed = if closed > 0 {
+            format!(", {} closed", count(closed))
+        } else {
+            String::new()
+        };
+        let s = if n == 1 { "" } else { "s" };
+        push(
+            Symbol::Curves,
+            format!("{} curve{s}{closed}, one colour each", count(n)),
+        );
+    }
+    for (kind, one, many) in [
+        (MarkerKind::End, "end", "ends"),
+        (MarkerKind::Junction, "junction", "junctions"),
+        (MarkerKind::Crossing, "crossing", "crossings"),
+    ] {
+        let n = l.markers.iter().filter(|(_, k)| *k == kind).count();
+        if n > 0 {
+            let name = if n == 1 { one } else { many };
+            push(Symbol::Marker(kind), format!("{} {name}", count(n)));
+        }
+    }
     out
 }
 
@@ -283,6 +332,21 @@ fn legend_symbol(sym: Symbol, x: f64, y: f64) -> Group {
                 .set("stroke-width", 1),
         ),
         Symbol::Truth => g.add(seg(TRUTH, 1.8, Some("6 4"))),
+        Symbol::Curves => {
+            let mut g = g;
+            for (i, colour) in PALETTE.iter().take(3).enumerate() {
+                let x0 = x + 8.0 * i as f64;
+                g = g.add(
+                    Path::new()
+                        .set("d", format!("M{} {}h8", px(x0), px(y)))
+                        .set("fill", "none")
+                        .set("stroke", *colour)
+                        .set("stroke-width", 2.6),
+                );
+            }
+            g
+        }
+        Symbol::Marker(kind) => g.add(marker_path(kind, &[(x + 12.0, y)], 1.0)),
     }
 }
 
@@ -421,6 +485,85 @@ fn ring(x: f64, y: f64, r: f64) -> Circle {
         .set("stroke-width", 1.8)
 }
 
+/// The markers of one kind at the pixel positions `at`: rings for ends, filled squares for
+/// junctions, filled diamonds for crossings, all about 10 px across at `zoom` 1.
+fn marker_path(kind: MarkerKind, at: &[(f64, f64)], zoom: f64) -> Path {
+    let r = 5.0 * zoom;
+    let mut d = String::new();
+    for &(x, y) in at {
+        match kind {
+            MarkerKind::End => {
+                // A circle as two arcs.
+                d.push_str(&format!(
+                    "M{} {}a{} {} 0 1 0 {} 0a{} {} 0 1 0 {} 0",
+                    px(x - r),
+                    px(y),
+                    px(r),
+                    px(r),
+                    px(2.0 * r),
+                    px(r),
+                    px(r),
+                    px(-2.0 * r)
+                ));
+            }
+            MarkerKind::Junction => d.push_str(&squares([(x, y)].into_iter(), 1.8 * r)),
+            MarkerKind::Crossing => {
+                let q = 1.25 * r;
+                d.push_str(&format!(
+                    "M{} {}L{} {}L{} {}L{} {}Z",
+                    px(x),
+                    px(y - q),
+                    px(x + q),
+                    px(y),
+                    px(x),
+                    px(y + q),
+                    px(x - q),
+                    px(y)
+                ));
+            }
+        }
+    }
+    let (class, fill) = match kind {
+        MarkerKind::End => ("end-markers", "white"),
+        MarkerKind::Junction => ("junction-markers", MARKER),
+        MarkerKind::Crossing => ("crossing-markers", "#ffd400"),
+    };
+    Path::new()
+        .set("class", class)
+        .set("d", d)
+        .set("fill", fill)
+        .set("stroke", MARKER)
+        .set("stroke-width", 1.4)
+}
+
+/// The curves of a network, each in its palette colour, then the markers on top.
+fn draw_network(l: &Layers, proj: &dyn Fn(&P3) -> (f64, f64), zoom: f64) -> Group {
+    let mut g = Group::new();
+    for (i, (c, closed)) in l.curves.iter().enumerate() {
+        if !c.runs.is_empty() {
+            g = g.add(line_path(
+                "network-curve",
+                polyline_d(c, *closed, proj),
+                PALETTE[i % PALETTE.len()],
+                2.4 * zoom.max(0.8),
+                None,
+            ));
+        }
+    }
+    for kind in [MarkerKind::End, MarkerKind::Junction, MarkerKind::Crossing] {
+        let at: Vec<(f64, f64)> = l
+            .markers
+            .iter()
+            .filter(|(_, k)| *k == kind)
+            .map(|(p, _)| proj(p))
+            .collect();
+        if !at.is_empty() {
+            g = g.add(marker_path(kind, &at, zoom.max(0.8)));
+        }
+    }
+    g
+}
+
 /// Dot diameters shrink a little as the drawn count grows, so dense clouds stay grey
 /// rather than solid.
 fn dot_size(base: f64, drawn: usize, zoom: f64) -> f64 {
@@ -504,7 +647,7 @@ fn draw_layers(l: &Layers, proj: &dyn Fn(&P3) -> (f64, f64), zoom: f64) -> Group
         let (x, y) = proj(first);
         g = g.add(ring(x, y, 6.0 * zoom.max(0.8)));
     }
-    g
+    g.add(draw_network(l, proj, zoom))
 }
 
 // ---------------------------------------------------------------------------------------
@@ -893,6 +1036,7 @@ fn draw_isometric(l: &Layers, left: f64, top: f64, w: f64, h: f64) -> Group {
         let (x, y) = proj(first);
         g = g.add(ring(x, y, 5.0));
     }
+    g = g.add(draw_network(l, &proj, zoom));
 
     // Axis triad in the lower left corner.
     let (ox, oy) = (left + 34.0, top + h - 30.0);

@@ -419,3 +419,90 @@ fn text_is_escaped() {
     assert!(svg.contains("a &lt; b &amp; c"));
     assert!(!svg.contains("a < b"));
 }
+
+#[test]
+fn a_network_draws_each_curve_in_its_colour_and_marks_the_nodes() {
+    let a: Vec<[f64; 2]> = (0..50).map(|i| [i as f64 * 0.1, 0.0]).collect();
+    let b: Vec<[f64; 2]> = (0..50).map(|i| [2.5, i as f64 * 0.1 - 2.5]).collect();
+    let ring = circle(60, 1.0);
+    let markers = vec![
+        Marker {
+            position: [0.0, 0.0],
+            kind: MarkerKind::End,
+        },
+        Marker {
+            position: [4.9, 0.0],
+            kind: MarkerKind::End,
+        },
+        Marker {
+            position: [2.5, 0.0],
+            kind: MarkerKind::Crossing,
+        },
+        Marker {
+            position: [2.5, -2.5],
+            kind: MarkerKind::Junction,
+        },
+    ];
+    let fig = Figure::new("network")
+        .with_curves(vec![
+            PlotCurve {
+                samples: &a,
+                closed: false,
+            },
+            PlotCurve {
+                samples: &b,
+                closed: false,
+            },
+            PlotCurve {
+                samples: &ring,
+                closed: true,
+            },
+        ])
+        .with_markers(markers);
+    let svg = render_svg(&fig);
+    keep("network_2d", &svg);
+    assert_eq!(svg, render_svg(&fig));
+    assert_eq!(count_of(&svg, "class=\"network-curve\""), 3);
+    for colour in ["#4e79a7", "#e15759", "#59a14f"] {
+        assert!(svg.contains(&format!("stroke=\"{colour}\"")), "{colour}");
+    }
+    // One path per marker kind in the panel, one more each in the legend.
+    for class in ["end-markers", "junction-markers", "crossing-markers"] {
+        assert_eq!(count_of(&svg, &format!("class=\"{class}\"")), 2, "{class}");
+    }
+    for entry in [
+        "3 curves, 1 closed, one colour each",
+        "2 ends",
+        "1 junction",
+        "1 crossing",
+    ] {
+        assert!(svg.contains(entry), "legend entry {entry:?}");
+    }
+    assert!(!svg.contains("B-spline"));
+}
+
+#[test]
+fn a_3d_network_is_drawn_in_every_view() {
+    let (_, truth) = helix(10, 1);
+    let line: Vec<[f64; 3]> = (0..20).map(|i| [0.0, 0.0, i as f64 * 0.1]).collect();
+    let fig = Figure::new("network 3d")
+        .with_curves(vec![
+            PlotCurve {
+                samples: &truth,
+                closed: false,
+            },
+            PlotCurve {
+                samples: &line,
+                closed: false,
+            },
+        ])
+        .with_markers(vec![Marker {
+            position: [0.0, 0.0, 1.9],
+            kind: MarkerKind::End,
+        }]);
+    let svg = render_svg(&fig);
+    keep("network_3d", &svg);
+    // Three orthographic views and the isometric one.
+    assert_eq!(count_of(&svg, "class=\"network-curve\""), 8);
+    assert_eq!(count_of(&svg, "class=\"end-markers\""), 5);
+}
