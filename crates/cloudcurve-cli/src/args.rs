@@ -17,13 +17,15 @@ pub fn parse() -> Cli {
 
 /// The command line's definition, with `[default: …]` in the help of every flag whose
 /// default is the library's, rendered from the library's value
-/// ([`resolve::reconstruct_defaults`], [`resolve::pipe_defaults`]).
+/// ([`resolve::reconstruct_defaults`], [`resolve::pipe_defaults`],
+/// [`resolve::graph_defaults`]).
 pub fn command() -> clap::Command {
     Cli::command()
         .mut_subcommand("reconstruct", |c| {
             with_defaults(c, &resolve::reconstruct_defaults())
         })
         .mut_subcommand("pipe", |c| with_defaults(c, &resolve::pipe_defaults()))
+        .mut_subcommand("graph", |c| with_defaults(c, &resolve::graph_defaults()))
 }
 
 /// Appends ` [default: VALUE]` to the help of each flag `(id, VALUE)` of `defaults`, as clap
@@ -88,6 +90,19 @@ pub enum Command {
         INPUT: 6 columns x y z nx ny nz (or PLY with nx ny nz); normals may point in or out,\n  \
         with any mix of signs. Without normals they are estimated by local PCA.")]
     Pipe(PipeArgs),
+    /// Reconstruct every curve of a cloud as a network: curves, their free ends, junctions
+    /// and crossings; write the network as JSON.
+    #[command(
+        allow_negative_numbers = true,
+        after_help = "EXAMPLES:\n  \
+        cloudcurve graph wires.xyz -o wires.json --svg wires.svg\n  \
+        cloudcurve graph tree.ply -o tree.json --swc tree.swc --ply tree-edges.ply\n  \
+        cloudcurve graph strokes.xyz -o strokes.json --cad strokes.dxf --cad strokes.step --max-turn 30\n\n\
+        Each part of the cloud (cut at gaps wider than 2h) is a sub-network; parts of fewer than\n  \
+        --min-part thin points are noise. Curves continue through a node when they turn by less\n  \
+        than --max-turn degrees there, so an X is two curves and a T the bar plus the stem."
+    )]
+    Graph(Box<GraphArgs>),
 }
 
 /// Flags of `cloudcurve reconstruct`.
@@ -121,17 +136,38 @@ pub struct ReconstructArgs {
     /// .igs/.iges (IGES entity 126), .step/.stp (STEP AP214); repeat for several files.
     #[arg(long, value_name = "FILE.dxf|igs|step")]
     pub cad: Vec<PathBuf>,
+    /// Reconstruct only the K-th largest part of a cloud that falls apart into separate parts
+    /// (0 = the largest); without it such a cloud is refused with the parts' sizes.
+    #[arg(long, value_name = "K", help_heading = "Ordering and fit")]
+    pub component: Option<usize>,
+    /// The flags shared with `graph`: input limit, seed, outliers, thinning and fit.
+    #[command(flatten)]
+    pub pipeline: PipelineArgs,
+    /// Force a closed curve.
+    #[arg(long, conflicts_with = "open", help_heading = "Ordering and fit")]
+    pub closed: bool,
+    /// Force an open curve.
+    #[arg(long, help_heading = "Ordering and fit")]
+    pub open: bool,
+
+    /// Add per-stage wall times to the JSON (makes the output differ between runs).
+    #[arg(long)]
+    pub timings: bool,
+    /// Print nothing on success.
+    #[arg(short, long)]
+    pub quiet: bool,
+}
+
+/// The flags `reconstruct` and `graph` share (flattened into both): the input limit, the
+/// seed and every outlier, thinning and fit flag.
+#[derive(Debug, Args)]
+pub struct PipelineArgs {
     /// Refuse input files with more points than this (a guard against absurd inputs).
     #[arg(long, value_name = "N")]
     pub max_points: Option<usize>,
     /// Seed of every random choice (the ordering's start point).
     #[arg(long)]
     pub seed: Option<u64>,
-
-    /// Reconstruct only the K-th largest part of a cloud that falls apart into separate parts
-    /// (0 = the largest); without it such a cloud is refused with the parts' sizes.
-    #[arg(long, value_name = "K", help_heading = "Ordering and fit")]
-    pub component: Option<usize>,
 
     /// Keep every point: skip the density test that sets scattered outliers aside before
     /// thinning (points cut off from the cloud at --outlier-factor × the median k-th neighbour
@@ -204,17 +240,51 @@ pub struct ReconstructArgs {
     /// roughness of the fit points, residual of the thin cloud)].
     #[arg(long, help_heading = "Ordering and fit")]
     pub fit_tolerance: Option<f64>,
-    /// Force a closed curve.
-    #[arg(long, conflicts_with = "open", help_heading = "Ordering and fit")]
-    pub closed: bool,
-    /// Force an open curve.
-    #[arg(long, help_heading = "Ordering and fit")]
-    pub open: bool,
     /// Number of curve samples in the result.
     #[arg(long, help_heading = "Ordering and fit")]
     pub samples: Option<usize>,
+}
 
-    /// Add per-stage wall times to the JSON (makes the output differ between runs).
+/// Flags of `cloudcurve graph`.
+#[derive(Debug, Args)]
+pub struct GraphArgs {
+    /// Input cloud: .xyz/.txt/.csv/.asc/.pts (2, 3 or 6 columns) or .ply; `-` reads standard
+    /// input.
+    pub input: PathBuf,
+    /// Output JSON (`cloudcurve-graph`), written atomically.
+    #[arg(short, long)]
+    pub output: PathBuf,
+    /// Also write an SVG figure: the input, each curve in its own colour, and the nodes
+    /// (ends as circles, junctions as squares, crossings as diamonds).
+    #[arg(long, value_name = "FIG.svg")]
+    pub svg: Option<PathBuf>,
+    /// Also write every curve's B-spline into one CAD file, format by extension: .dxf (one
+    /// SPLINE each), .igs/.iges (one entity 126 each), .step/.stp (one
+    /// B_SPLINE_CURVE_WITH_KNOTS each); repeat for several files.
+    #[arg(long, value_name = "FILE.dxf|igs|step")]
+    pub cad: Vec<PathBuf>,
+    /// Also write the sampled curves as PLY polylines (vertices and edges, every curve in one
+    /// file).
+    #[arg(long, value_name = "EDGES.ply")]
+    pub ply: Option<PathBuf>,
+    /// Also write the network as an SWC skeleton (id type x y z radius parent): each curve a
+    /// chain of its samples with their half-thickness as radius, joined at the nodes.
+    #[arg(long, value_name = "TREE.swc")]
+    pub swc: Option<PathBuf>,
+    /// The flags shared with `reconstruct`: input limit, seed, outliers, thinning and fit.
+    #[command(flatten)]
+    pub pipeline: PipelineArgs,
+    /// Largest turn, in degrees, between two arms at a node for one to continue the other.
+    #[arg(long, value_name = "DEGREES", help_heading = "Network")]
+    pub max_turn: Option<f64>,
+    /// Spurs shorter than this multiple of the local half-thickness are pruned.
+    #[arg(long, help_heading = "Network")]
+    pub spur_factor: Option<f64>,
+    /// Parts with fewer thin points than this are noise, not curves.
+    #[arg(long, value_name = "N", help_heading = "Network")]
+    pub min_part: Option<usize>,
+    /// Add the wall time of the reconstruction to the JSON (makes the output differ between
+    /// runs).
     #[arg(long)]
     pub timings: bool,
     /// Print nothing on success.

@@ -41,6 +41,7 @@ fn run(cli: args::Cli) -> anyhow::Result<ExitCode> {
         args::Command::Reconstruct(a) => commands::reconstruct::run(&a),
         args::Command::Generate(a) => commands::generate::run(&a),
         args::Command::Pipe(a) => commands::pipe::run(&a),
+        args::Command::Graph(a) => commands::graph::run(&a),
     }?;
     Ok(ExitCode::SUCCESS)
 }

@@ -5,14 +5,44 @@
 //! the flags given change them. The `*_defaults` functions render those same values for the
 //! help (`[default: …]`), so the help cannot disagree with what a run uses.
 
-use crate::args::{PipeArgs, ReconstructArgs};
+use crate::args::{GraphArgs, PipeArgs, PipelineArgs, ReconstructArgs};
 use anyhow::{anyhow, Result};
+use cloudcurve::graph::GraphParams;
 use cloudcurve::io::ReadOptions;
 use cloudcurve::pipe::{PipeParams, DEFAULT_MESH_SEGMENTS};
 use cloudcurve::reconstruct::ReconstructParams;
 
 /// Builds the pipeline parameters from the `reconstruct` flags.
 pub fn reconstruct_params(a: &ReconstructArgs) -> Result<ReconstructParams> {
+    let mut p = pipeline_params(&a.pipeline)?;
+    if a.closed {
+        p.closed = Some(true);
+    } else if a.open {
+        p.closed = Some(false);
+    }
+    if let Some(x) = a.component {
+        p.component = Some(x);
+    }
+    Ok(p)
+}
+
+/// Builds the network parameters from the `graph` flags.
+pub fn graph_params(a: &GraphArgs) -> Result<GraphParams> {
+    let mut p = GraphParams::default().with_reconstruct(pipeline_params(&a.pipeline)?);
+    if let Some(x) = a.max_turn {
+        p.max_turn_degrees = x;
+    }
+    if let Some(x) = a.spur_factor {
+        p.spur_factor = x;
+    }
+    if let Some(x) = a.min_part {
+        p.min_part = x;
+    }
+    Ok(p)
+}
+
+/// Applies the flags `reconstruct` and `graph` share onto the library's defaults.
+fn pipeline_params(a: &PipelineArgs) -> Result<ReconstructParams> {
     let mut p = ReconstructParams::default();
     let thin = &mut p.thin;
     if let Some(x) = a.h0 {
@@ -67,16 +97,8 @@ pub fn reconstruct_params(a: &ReconstructArgs) -> Result<ReconstructParams> {
     if let Some(x) = a.fit_tolerance {
         p.fit_tolerance = Some(x);
     }
-    if a.closed {
-        p.closed = Some(true);
-    } else if a.open {
-        p.closed = Some(false);
-    }
     if let Some(x) = a.samples {
         p.samples = x;
-    }
-    if let Some(x) = a.component {
-        p.component = Some(x);
     }
 
     let outliers = &mut p.outliers;
@@ -124,6 +146,24 @@ pub fn read_options(max_points: Option<usize>) -> ReadOptions {
 /// The library's value of every `reconstruct` flag that has one, by clap id (the field of
 /// [`ReconstructArgs`]), as the help shows it.
 pub fn reconstruct_defaults() -> Vec<(&'static str, String)> {
+    pipeline_defaults()
+}
+
+/// The library's value of every `graph` flag that has one, by clap id (the field of
+/// [`GraphArgs`] or of its flattened [`PipelineArgs`]), as the help shows it.
+pub fn graph_defaults() -> Vec<(&'static str, String)> {
+    let g = GraphParams::default();
+    let mut out = pipeline_defaults();
+    out.extend([
+        ("max_turn", g.max_turn_degrees.to_string()),
+        ("spur_factor", g.spur_factor.to_string()),
+        ("min_part", g.min_part.to_string()),
+    ]);
+    out
+}
+
+/// The library's value of every flag of [`PipelineArgs`] that has one.
+fn pipeline_defaults() -> Vec<(&'static str, String)> {
     let p = ReconstructParams::default();
     let (thin, outliers) = (&p.thin, &p.outliers);
     vec![
@@ -246,6 +286,54 @@ mod tests {
         want.outliers.local_factor = 7.0;
         assert_eq!(p, want);
         assert_eq!(reconstruct(&["--open"]).closed, Some(false));
+    }
+
+    fn graph(flags: &[&str]) -> (GraphParams, ReadOptions) {
+        let args = ["cloudcurve", "graph", "in.xyz", "-o", "out.json"];
+        let cli = Cli::try_parse_from(args.iter().chain(flags)).unwrap();
+        match cli.command {
+            Command::Graph(a) => (
+                graph_params(&a).unwrap(),
+                read_options(a.pipeline.max_points),
+            ),
+            _ => unreachable!(),
+        }
+    }
+
+    #[test]
+    fn every_graph_flag_sets_its_parameter() {
+        let (p, options) = graph(&[]);
+        assert_eq!(p, GraphParams::default());
+        assert_eq!(options, ReadOptions::default());
+        let (p, options) = graph(&[
+            "--max-turn=30",
+            "--spur-factor=1.5",
+            "--min-part=40",
+            "--h0=0.5",
+            "--rho0=0.8",
+            "--seed=3",
+            "--keep-outliers",
+            "--degree=3",
+            "--samples=200",
+            "--max-points=99",
+        ]);
+        let mut want = GraphParams::default();
+        want.max_turn_degrees = 30.0;
+        want.spur_factor = 1.5;
+        want.min_part = 40;
+        want.reconstruct.thin.h0 = Some(0.5);
+        want.reconstruct.thin.rho0 = 0.8;
+        want.reconstruct.seed = 3;
+        want.reconstruct.outliers.enabled = false;
+        want.reconstruct.degree = 3;
+        want.reconstruct.samples = 200;
+        assert_eq!(p, want);
+        assert_eq!(options, ReadOptions::default().with_max_points(99));
+        // The flags that make no sense for a network are not offered.
+        for flag in ["--component=1", "--closed", "--open"] {
+            let args = ["cloudcurve", "graph", "in.xyz", "-o", "out.json", flag];
+            assert!(Cli::try_parse_from(args).is_err(), "{flag}");
+        }
     }
 
     #[test]

@@ -1,6 +1,7 @@
 //! One module per subcommand.
 
 pub mod generate;
+pub mod graph;
 pub mod pipe;
 pub mod reconstruct;
 
@@ -44,12 +45,7 @@ pub fn push_cad_outputs<const D: usize>(
     curve: &BSpline<D>,
     description: &str,
 ) -> Result<()> {
-    let timestamp = match std::env::var("SOURCE_DATE_EPOCH") {
-        Ok(s) => Some(s.trim().parse::<i64>().map_err(|_| {
-            anyhow::anyhow!("SOURCE_DATE_EPOCH = {s:?} is not a whole number of seconds since 1970")
-        })?),
-        Err(_) => None,
-    };
+    let timestamp = cad_header_timestamp()?;
     for (path, format) in cad {
         let name = path
             .file_name()
@@ -63,6 +59,18 @@ pub fn push_cad_outputs<const D: usize>(
         outputs.push((path.clone(), bytes));
     }
     Ok(())
+}
+
+/// The date of the CAD headers: `SOURCE_DATE_EPOCH` when that is set (seconds since 1970,
+/// the reproducible-builds convention; another value is an error), else `None` (the epoch
+/// itself).
+pub fn cad_header_timestamp() -> Result<Option<i64>> {
+    match std::env::var("SOURCE_DATE_EPOCH") {
+        Ok(s) => Ok(Some(s.trim().parse::<i64>().map_err(|_| {
+            anyhow::anyhow!("SOURCE_DATE_EPOCH = {s:?} is not a whole number of seconds since 1970")
+        })?)),
+        Err(_) => Ok(None),
+    }
 }
 
 /// What a CAD file's header says it holds, without commas (IGES would need to replace

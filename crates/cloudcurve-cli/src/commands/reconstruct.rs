@@ -13,7 +13,7 @@ pub fn run(a: &ReconstructArgs) -> Result<()> {
     let params = reconstruct_params(a)?;
     // Check the CAD extensions before the (long) reconstruction.
     let cad = cad_formats(&a.cad)?;
-    let options = read_options(a.max_points);
+    let options = read_options(a.pipeline.max_points);
     let table = io::read_points_with(&a.input, &options)?;
     let bars = crate::progress::Bars::new(a.quiet);
     match table.dimension {
@@ -109,7 +109,7 @@ fn finish<const D: usize>(
 }
 
 /// ", 37 outliers set aside (1.8%)", or nothing when none were.
-fn outlier_note(rejected: usize, total: usize) -> String {
+pub(crate) fn outlier_note(rejected: usize, total: usize) -> String {
     if rejected == 0 {
         return String::new();
     }
