@@ -98,9 +98,10 @@ pub enum Command {
         cloudcurve graph wires.xyz -o wires.json --svg wires.svg\n  \
         cloudcurve graph tree.ply -o tree.json --swc tree.swc --ply tree-edges.ply\n  \
         cloudcurve graph strokes.xyz -o strokes.json --cad strokes.dxf --cad strokes.step --max-turn 30\n\n\
-        Each part of the cloud (cut at gaps wider than 2h) is a sub-network; parts of fewer than\n  \
-        --min-part thin points are noise. Curves continue through a node when they turn by less\n  \
-        than --max-turn degrees there, so an X is two curves and a T the bar plus the stem."
+        NETWORK: each part of the cloud (cut at gaps wider than 2h) is a sub-network; parts of\n  \
+        fewer than --min-part thin points are noise. A curve continues through a node when it\n  \
+        turns there by less than --max-turn degrees, so an X is two curves and a T the bar plus\n  \
+        the stem. Ends, junctions and crossings are the nodes."
     )]
     Graph(Box<GraphArgs>),
 }
@@ -255,7 +256,7 @@ pub struct GraphArgs {
     #[arg(short, long)]
     pub output: PathBuf,
     /// Also write an SVG figure: the input, each curve in its own colour, and the nodes
-    /// (ends as circles, junctions as squares, crossings as diamonds).
+    /// (ends as rings, junctions as squares, crossings as diamonds).
     #[arg(long, value_name = "FIG.svg")]
     pub svg: Option<PathBuf>,
     /// Also write every curve's B-spline into one CAD file, format by extension: .dxf (one

@@ -1,10 +1,12 @@
-//! The defaults have one source, the library: `cloudcurve reconstruct --help` and
-//! `cloudcurve pipe --help` print the library's value of every flag that has one, and the
-//! README's flag tables (`| `reconstruct` flag | default | meaning |`, likewise for `pipe`)
-//! state the same defaults as the help, word for word for those chosen from the cloud.
+//! The defaults have one source, the library: `cloudcurve reconstruct --help`,
+//! `cloudcurve pipe --help` and `cloudcurve graph --help` print the library's value of every
+//! flag that has one, and the README's flag tables (`| `reconstruct` flag | default | meaning
+//! |`, likewise for `pipe` and `graph`) state the same defaults as the help, word for word for
+//! those chosen from the cloud.
 
 use super::util::{cloudcurve, stderr, Dir};
 use cloudcurve::generate::{Shape2, Shape3};
+use cloudcurve::graph::GraphParams;
 use cloudcurve::io::ReadOptions;
 use cloudcurve::pipe::{PipeParams, DEFAULT_MESH_SEGMENTS};
 use cloudcurve::reconstruct::ReconstructParams;
@@ -36,6 +38,19 @@ fn reconstruct_library_defaults() -> Vec<(&'static str, String)> {
             ReadOptions::default().max_points.to_string(),
         ),
     ]
+}
+
+/// The library's value of every `graph` flag that has one: those it shares with
+/// `reconstruct`, and the network's own.
+fn graph_library_defaults() -> Vec<(&'static str, String)> {
+    let g = GraphParams::default();
+    let mut out = reconstruct_library_defaults();
+    out.extend([
+        ("--max-turn", g.max_turn_degrees.to_string()),
+        ("--spur-factor", g.spur_factor.to_string()),
+        ("--min-part", g.min_part.to_string()),
+    ]);
+    out
 }
 
 /// The library's value of every `pipe` flag that has one.
@@ -152,9 +167,18 @@ fn readme_defaults(command: &str) -> BTreeMap<String, String> {
 
 /// Checks `cloudcurve COMMAND --help` against the library and the README.
 fn check(command: &str, library: &[(&str, String)]) {
+    check_sharing(command, library, None);
+}
+
+/// [`check`], with the flags `COMMAND` shares with `shared` described in `shared`'s README
+/// table (the README gives the shared flags once): a flag missing from `COMMAND`'s table is
+/// looked up there.
+fn check_sharing(command: &str, library: &[(&str, String)], shared: Option<&str>) {
     let help = help(&[command, "--help"]);
     let shown = help_defaults(&help);
-    let readme = readme_defaults(command);
+    let own = readme_defaults(command);
+    let mut readme = shared.map(readme_defaults).unwrap_or_default();
+    readme.extend(own.clone());
     for (flag, value) in library {
         let in_help = shown
             .get(*flag)
@@ -186,7 +210,7 @@ fn check(command: &str, library: &[(&str, String)]) {
             "{command} {flag}: README says {in_readme:?}, --help says {default:?}"
         );
     }
-    for flag in readme.keys() {
+    for flag in own.keys() {
         assert!(shown.contains_key(flag), "README: {command} has no {flag}");
     }
 }
@@ -199,6 +223,11 @@ fn reconstruct_help_and_readme_show_the_library_defaults() {
 #[test]
 fn pipe_help_and_readme_show_the_library_defaults() {
     check("pipe", &pipe_library_defaults());
+}
+
+#[test]
+fn graph_help_and_readme_show_the_library_defaults() {
+    check_sharing("graph", &graph_library_defaults(), Some("reconstruct"));
 }
 
 #[test]
@@ -225,7 +254,7 @@ fn generate_help_lists_every_shape() {
     }
 }
 
-/// The input help of `reconstruct` and `pipe` names every extension the reader knows, as
+/// The input help of `reconstruct`, `pipe` and `graph` names every extension the reader knows, as
 /// its own error message lists them.
 #[test]
 fn input_help_lists_every_extension_the_reader_accepts() {
@@ -236,7 +265,7 @@ fn input_help_lists_every_extension_the_reader_accepts() {
     let (known, _) = known.split_once(" (or - for standard input)").expect(&e);
     let known: Vec<&str> = known.split(", ").collect();
     assert!(known.len() >= 6 && known.contains(&".ply"), "{known:?}");
-    for command in ["reconstruct", "pipe"] {
+    for command in ["reconstruct", "pipe", "graph"] {
         let help = help(&[command, "--help"]);
         let entries = help_entries(&help);
         let input = entries

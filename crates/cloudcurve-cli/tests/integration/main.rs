@@ -5,6 +5,7 @@
 mod battery;
 mod cli;
 mod determinism;
+mod graph;
 mod help_defaults;
 #[cfg(unix)]
 mod interrupt;
