@@ -11,13 +11,15 @@
 //! |---|---|
 //! | `reconstruct(points, **params)` → `Reconstruction` | [`cloudcurve::reconstruct::reconstruct`] |
 //! | `pipe(points, normals=None, radius=None, seed=0)` → `Pipe` | [`cloudcurve::pipe::reconstruct_pipe`] |
+//! | `graph(points, **params)` → `Graph` (`curves`: `GraphCurve`) | [`cloudcurve::graph::reconstruct_graph`] |
 //! | `generate(shape, n, seed, ...)` → `Synthetic` | [`cloudcurve::generate`] |
 //! | `Curve` (evaluate, derivative, sample, project) | [`cloudcurve::bspline::BSpline`] |
-//! | `Reconstruction.to_json()`, `Pipe.to_json()` | [`cloudcurve::io::result_json`], [`cloudcurve::io::pipe_json`] |
+//! | `Reconstruction.to_json()`, `Pipe.to_json()`, `Graph.to_json()` | [`cloudcurve::io::result_json`], [`cloudcurve::io::pipe_json`], [`cloudcurve::io::graph_json`] |
 
 pub mod convert;
 pub mod curve;
 pub mod errors;
+pub mod graph;
 pub mod pipe;
 pub mod reconstruction;
 pub mod synthetic;
@@ -31,14 +33,19 @@ use pyo3::prelude::*;
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(reconstruction::reconstruct, m)?)?;
     m.add_function(wrap_pyfunction!(reconstruction::_reconstruct_defaults, m)?)?;
+    m.add_function(wrap_pyfunction!(graph::graph, m)?)?;
+    m.add_function(wrap_pyfunction!(graph::_graph_defaults, m)?)?;
     m.add_function(wrap_pyfunction!(pipe::pipe, m)?)?;
     m.add_function(wrap_pyfunction!(synthetic::generate, m)?)?;
     m.add_class::<curve::Curve>()?;
     m.add_class::<reconstruction::PyReconstruction>()?;
     m.add_class::<pipe::PyPipe>()?;
+    m.add_class::<graph::PyGraph>()?;
+    m.add_class::<graph::PyGraphCurve>()?;
     m.add_class::<synthetic::PySynthetic>()?;
     errors::register(m)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add("GRAPH_VERSION", cloudcurve::io::graph_json::GRAPH_VERSION)?;
     m.add(
         "RESULT_VERSION",
         cloudcurve::io::result_json::RESULT_VERSION,

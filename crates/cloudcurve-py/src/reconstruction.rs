@@ -265,7 +265,7 @@ impl PyReconstruction {
 /// The pipeline parameters from the keyword arguments of [`reconstruct`], as the command
 /// line's `resolve.rs` maps its flags.
 #[allow(clippy::too_many_arguments)]
-fn params_from_keywords(
+pub(crate) fn params_from_keywords(
     h0: Option<f64>,
     eps_h: Option<f64>,
     rho0: f64,

@@ -11,8 +11,9 @@ B-spline fit (§5) and pipe surfaces from points with normals (§6).
 >>> rec.curve.evaluate([0.0, 0.5, 1.0]).shape
 (3, 2)
 
-Functions: :func:`reconstruct`, :func:`pipe`, :func:`generate`. Results: :class:`Reconstruction`,
-:class:`Pipe`, :class:`Curve`, :class:`Synthetic`.
+Functions: :func:`reconstruct`, :func:`graph`, :func:`pipe`, :func:`generate`. Results:
+:class:`Reconstruction`, :class:`Graph` (of :class:`GraphCurve`), :class:`Pipe`, :class:`Curve`,
+:class:`Synthetic`.
 
 Errors: everything the library refuses raises a subclass of :class:`CloudcurveError` (itself a
 ``ValueError``) whose ``str()`` is the command line's message and whose attributes are the
@@ -33,12 +34,15 @@ measured values::
 """
 
 from ._native import (
+    GRAPH_VERSION,
     RESULT_VERSION,
     CloudcurveError,
     Curve,
     DegenerateError,
     FallsApartError,
     FitError,
+    Graph,
+    GraphCurve,
     InvalidParameterError,
     NonFiniteError,
     NotAPipeError,
@@ -52,17 +56,21 @@ from ._native import (
     WalkIncompleteError,
     __version__,
     generate,
+    graph,
     pipe,
     reconstruct,
 )
 
 __all__ = [
+    "GRAPH_VERSION",
     "RESULT_VERSION",
     "CloudcurveError",
     "Curve",
     "DegenerateError",
     "FallsApartError",
     "FitError",
+    "Graph",
+    "GraphCurve",
     "InvalidParameterError",
     "NonFiniteError",
     "NotAPipeError",
@@ -76,6 +84,7 @@ __all__ = [
     "WalkIncompleteError",
     "__version__",
     "generate",
+    "graph",
     "pipe",
     "reconstruct",
 ]

@@ -10,12 +10,15 @@ import numpy as np
 import numpy.typing as npt
 
 __all__ = [
+    "GRAPH_VERSION",
     "RESULT_VERSION",
     "CloudcurveError",
     "Curve",
     "DegenerateError",
     "FallsApartError",
     "FitError",
+    "Graph",
+    "GraphCurve",
     "InvalidParameterError",
     "NonFiniteError",
     "NotAPipeError",
@@ -29,6 +32,7 @@ __all__ = [
     "WalkIncompleteError",
     "__version__",
     "generate",
+    "graph",
     "pipe",
     "reconstruct",
 ]
@@ -38,6 +42,9 @@ __version__: str
 
 RESULT_VERSION: int
 """Version of the ``cloudcurve-result`` JSON format that ``to_json()`` writes."""
+
+GRAPH_VERSION: int
+"""Version of the ``cloudcurve-graph`` JSON format that ``Graph.to_json()`` writes."""
 
 _Float = Union[float, npt.ArrayLike]
 
@@ -370,6 +377,83 @@ class Pipe:
         """The pipe's ``cloudcurve-result`` document, as ``cloudcurve pipe`` writes it."""
 
 @final
+class GraphCurve:
+    """One curve of a :class:`Graph`: B-spline, samples, half-thickness, input points, part."""
+
+    @property
+    def closed(self) -> bool:
+        """Whether the curve is closed."""
+
+    @property
+    def curve(self) -> Curve:
+        """The fitted B-spline."""
+
+    @property
+    def samples(self) -> npt.NDArray[np.float64]:
+        """The curve sampled evenly in parameter, shape ``(samples, D)``."""
+
+    @property
+    def half_thickness(self) -> npt.NDArray[np.float64]:
+        """The local half-thickness of the cloud at each sample, shape ``(samples,)``."""
+
+    @property
+    def point_indices(self) -> npt.NDArray[np.int64]:
+        """Input indices (ascending) of the points assigned to the curve."""
+
+    @property
+    def part(self) -> int:
+        """The part (sub-network) of the curve, 0 = the one with the most thin points."""
+
+@final
+class Graph:
+    """The result of :func:`graph`: the curves of a network, its nodes, parameters and
+    diagnostics."""
+
+    @property
+    def dimension(self) -> int:
+        """2 or 3."""
+
+    @property
+    def input_points(self) -> int:
+        """Number of input points."""
+
+    @property
+    def parts(self) -> int:
+        """Number of parts (sub-networks) reconstructed."""
+
+    @property
+    def curves(self) -> list[GraphCurve]:
+        """The curves, part by part."""
+
+    @property
+    def nodes(self) -> list[dict[str, Any]]:
+        """The nodes: ``position`` (array), ``kind`` (``"end"``, ``"junction"``,
+        ``"crossing"``) and ``curves`` (``(curve index, "start" | "end" | "through")``)."""
+
+    @property
+    def noise_indices(self) -> npt.NDArray[np.int64]:
+        """Input indices of the thin points of parts too small to be curves."""
+
+    @property
+    def outlier_indices(self) -> npt.NDArray[np.int64]:
+        """Input indices of the points set aside as outliers before thinning."""
+
+    @property
+    def thin_points(self) -> npt.NDArray[np.float64]:
+        """The thin cloud, one point per input point kept by the outlier step."""
+
+    @property
+    def params(self) -> dict[str, Any]:
+        """The document's ``parameters``."""
+
+    @property
+    def diagnostics(self) -> dict[str, Any]:
+        """The document's ``diagnostics``."""
+
+    def to_json(self) -> str:
+        """The ``cloudcurve-graph`` document, as ``cloudcurve graph`` writes it."""
+
+@final
 class Synthetic:
     """A seeded synthetic cloud with its true centre curve, from :func:`generate`."""
 
@@ -437,6 +521,42 @@ def reconstruct(
 
     The keywords are the flags of ``cloudcurve reconstruct``; ``None`` means chosen from
     the cloud (reported in ``Reconstruction.params``).
+    """
+
+def graph(
+    points: npt.ArrayLike,
+    *,
+    h0: Optional[float] = None,
+    eps_h: Optional[float] = None,
+    rho0: float = 0.7,
+    h_max: Optional[float] = None,
+    fixed_h: bool = False,
+    neighbourhood: Literal["emst", "ball"] = "emst",
+    weight: Literal["cubic", "gaussian"] = "cubic",
+    tolerance: Optional[float] = None,
+    passes: int = 2,
+    min_neighbours: int = 12,
+    max_neighbours: int = 3000,
+    work_points: int = 10000,
+    h: Optional[float] = None,
+    degree: int = 2,
+    control_points: Optional[int] = None,
+    fit_tolerance: Optional[float] = None,
+    samples: int = 1000,
+    seed: int = 0,
+    keep_outliers: bool = False,
+    outlier_k: int = 8,
+    outlier_factor: float = 4.0,
+    outlier_local_factor: float = 4.0,
+    max_turn: float = 40.0,
+    spur_factor: float = 3.0,
+    min_part: int = 16,
+) -> Graph:
+    """Reconstructs every curve of a 2D or 3D point cloud as a network of curves, with the
+    ends, junctions and crossings as nodes.
+
+    The keywords are the flags of ``cloudcurve graph``: those of :func:`reconstruct` but
+    ``component`` and ``closed``, and ``max_turn`` (degrees), ``spur_factor``, ``min_part``.
     """
 
 def pipe(
