@@ -646,7 +646,7 @@ mod tests {
             format.write(&mut one, &c, &CadHeader::new("two")).unwrap();
             assert_eq!(
                 String::from_utf8(one).unwrap(),
-                written(format, &[c.clone()])
+                written(format, std::slice::from_ref(&c))
             );
             let e = format
                 .write_curves::<3>(&mut Vec::new(), &[], &CadHeader::default())
