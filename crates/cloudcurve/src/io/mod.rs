@@ -58,6 +58,7 @@ mod atomic_write;
 mod cad;
 mod dxf;
 mod error;
+pub mod graph_json;
 mod iges;
 mod json_parts;
 mod lines;
@@ -66,6 +67,7 @@ pub mod pipe_json;
 mod ply;
 pub mod result_json;
 mod step;
+mod swc;
 mod write;
 mod xyz;
 
@@ -77,13 +79,15 @@ use crate::point::{points_from_flat, Point, Real};
 
 pub use atomic_write::{stop_writes, write_atomic, write_files_atomic};
 pub use cad::{clamped_form, CadHeader, CurveFormat, CURVE_EXTENSIONS};
-pub use dxf::write_dxf;
+pub use dxf::{write_dxf, write_dxf_curves};
 pub use error::{ReadError, ReadErrorKind};
-pub use iges::write_iges;
+pub use iges::{write_iges, write_iges_curves};
 pub use mesh::{write_mesh_obj, write_mesh_ply, write_mesh_stl, MeshFormat};
-pub use step::write_step;
+pub use step::{write_step, write_step_curves};
+pub use swc::{write_graph_swc, write_swc, SwcCurve};
 pub use write::{
-    write_points_ply, write_points_xyz, write_polyline_obj, write_polyline_ply, write_samples_csv,
+    write_points_ply, write_points_xyz, write_polyline_obj, write_polyline_ply,
+    write_polylines_ply, write_samples_csv,
 };
 
 /// The default for [`ReadOptions::max_points`]: 50 million points (1.2 GB of 3D
