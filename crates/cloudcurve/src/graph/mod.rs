@@ -7,10 +7,10 @@
 //!
 //! 1. **Parts** ([`crate::emst::components`] at `2h`): each part is a sub-network; parts of
 //!    fewer than [`GraphParams::min_part`] thin points are noise and join the outliers.
-//! 2. **Skeleton** ([`skeleton`]): the thin points are clustered into nodes about `h/2`
+//! 2. **Skeleton** (`skeleton`): the thin points are clustered into nodes about `h/2`
 //!    apart; the nodes are joined by their EMST, and the loops of the cloud (a circle, a
 //!    figure eight) are closed by the shortest non-tree links whose tree path is long.
-//! 3. **Branches** ([`topology`]): nodes of degree ≠ 2 split the skeleton into branches;
+//! 3. **Branches** (`topology`): nodes of degree ≠ 2 split the skeleton into branches;
 //!    spurs shorter than about the local thickness are pruned, and special nodes closer than
 //!    a thickness merge into one junction (a crossing of two curves is one node of degree 4).
 //! 4. **Curves**: at every node the arms are paired by smallest turn; an arm that is the
