@@ -278,10 +278,12 @@ pub struct GraphArgs {
     /// Largest turn, in degrees, between two arms at a node for one to continue the other.
     #[arg(long, value_name = "DEGREES", help_heading = "Network")]
     pub max_turn: Option<f64>,
-    /// Spurs shorter than this multiple of the local half-thickness are pruned.
+    /// Spurs shorter than this multiple of the estimated half-thickness (and than 2h) are
+    /// pruned; so are spurs of stray points, however long.
     #[arg(long, help_heading = "Network")]
     pub spur_factor: Option<f64>,
-    /// Parts with fewer thin points than this are noise, not curves.
+    /// Parts with fewer thin points than this (or than 2 % of the largest part's) are noise,
+    /// not curves.
     #[arg(long, value_name = "N", help_heading = "Network")]
     pub min_part: Option<usize>,
     /// Add the wall time of the reconstruction to the JSON (makes the output differ between

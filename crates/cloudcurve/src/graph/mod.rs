@@ -44,13 +44,15 @@ pub struct GraphParams {
     /// (`component` and `closed` are not used: every part is reconstructed, and each curve's
     /// open/closed state comes from the network).
     pub reconstruct: ReconstructParams,
-    /// Parts with fewer thin points than this are noise, not curves (default 16: the outlier
-    /// step's smallest kept component).
+    /// Parts with fewer thin points than this, or than 2 % of the largest part's, are noise,
+    /// not curves (default 16: the outlier step's smallest kept component).
     pub min_part: usize,
     /// Largest turn, in degrees, between two arms at a node for one to continue the other
     /// (default 40).
     pub max_turn_degrees: Real,
-    /// Spurs shorter than this multiple of the local half-thickness are pruned (default 3).
+    /// Spurs shorter than this multiple of the estimated half-thickness, and than `2h`, are
+    /// pruned (default 3); so are spurs of stray points (nodes holding under a fifth of the
+    /// median node's thin points), however long.
     pub spur_factor: Real,
 }
 
