@@ -145,6 +145,14 @@ impl PyReconstruction {
         with_rec!(&self.rec, r => points_array(py, &r.curve.samples))
     }
 
+    /// The local half-thickness of the cloud at each of ``samples``, shape ``(samples,)``: the
+    /// median distance of the kept points near each sample from the curve, scaled to a band's
+    /// half-width (the "radius" of a tube, vessel or wire).
+    #[getter]
+    fn half_thickness<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
+        with_rec!(&self.rec, r => reals_array(py, &r.curve.half_thickness))
+    }
+
     /// The curve parameter of each of ``samples``, shape ``(samples,)``:
     /// ``curve.evaluate(sample_parameters)`` reproduces ``samples``.
     #[getter]

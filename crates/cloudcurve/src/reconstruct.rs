@@ -170,6 +170,10 @@ pub struct CurveResult<const D: usize> {
     pub fit: Fit<D>,
     /// The curve sampled evenly in parameter.
     pub samples: Vec<Point<D>>,
+    /// The local half-thickness of the cloud at each sample
+    /// ([`crate::metrics::half_thickness_along`] of the kept input points; empty where no
+    /// stage measured it).
+    pub half_thickness: Vec<Real>,
     /// Whether the curve is closed.
     pub closed: bool,
     /// Parameters used.
@@ -413,7 +417,6 @@ pub fn reconstruct_with<const D: usize>(
 
     let t = Instant::now();
     let mut cloud = thin_cloud(&local, params, progress)?;
-    drop(local);
     let t_thin = ms(t);
 
     let t = Instant::now();
@@ -426,6 +429,7 @@ pub fn reconstruct_with<const D: usize>(
     let t = Instant::now();
     progress.start("B-spline fit", 1);
     let mut curve = fit_curve(&cloud, ordering, params)?;
+    curve.half_thickness = half_thickness_of(&curve.samples, &local, &cloud.kept);
     progress.finish();
     let t_fit = ms(t);
 
@@ -443,6 +447,22 @@ pub fn reconstruct_with<const D: usize>(
             diagnostics: t_diag,
         },
     })
+}
+
+/// Points measured for the half-thickness along a curve: an order-independent subsample of
+/// the kept points of about this many (the median of a window needs no more).
+pub const HALF_THICKNESS_POINTS: usize = 50_000;
+
+/// The half-thickness along `samples` from the kept points (`kept` of `local`), through a
+/// subsample of about [`HALF_THICKNESS_POINTS`] of them.
+fn half_thickness_of<const D: usize>(
+    samples: &[Point<D>],
+    local: &[Point<D>],
+    kept: &Subset,
+) -> Vec<Real> {
+    let kept_points = kept.gather(local);
+    let sample = crate::subset::working_subset(&kept_points, HALF_THICKNESS_POINTS);
+    crate::metrics::half_thickness_along(samples, sample.iter().map(|i| kept_points[i]))
 }
 
 /// Stage 0: refuses bad parameters and input that no stage can work on (non-finite values,
@@ -684,6 +704,7 @@ pub(crate) fn fit_curve_of<const D: usize>(
         ordering,
         fit: fitted,
         samples,
+        half_thickness: Vec::new(),
         closed,
     })
 }

@@ -251,6 +251,10 @@ class Reconstruction:
         """The curve at evenly spaced parameters, shape ``(samples, D)``."""
 
     @property
+    def half_thickness(self) -> npt.NDArray[np.float64]:
+        """The cloud's local half-thickness at each sample, shape ``(samples,)``."""
+
+    @property
     def sample_parameters(self) -> npt.NDArray[np.float64]:
         """The parameter of each sample, shape ``(samples,)``."""
 

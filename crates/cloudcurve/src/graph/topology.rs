@@ -66,7 +66,7 @@ pub(super) fn run<const D: usize>(
         part_count += 1;
     }
     let noise = assign_points(&cloud, &sample, &sample_points, &part_of, &mut curves)?;
-    half_thickness(&cloud, &local, &mut curves);
+    half_thickness(&local, &mut curves);
     progress.finish();
     // Back to the input frame.
     for p in cloud.thinning.points.iter_mut() {
@@ -87,60 +87,16 @@ pub(super) fn run<const D: usize>(
     })
 }
 
-/// Scale from the median distance of a uniform band's points to its centre to the band's
-/// half-width: 2 in a plane (distances uniform on `[0, r]`), `√2` in a tube (`P(d < x) = x²/r²`).
-fn median_to_half_width(d: usize) -> Real {
-    if d == 2 {
-        2.0
-    } else {
-        std::f64::consts::SQRT_2
-    }
-}
-
-/// Fills every curve's `half_thickness`: at each sample, the median distance to the curve of
-/// the kept input points (`local`, in the working frame) assigned to it whose foot lies
-/// within a window of samples around it, scaled to a half-width
-/// ([`median_to_half_width`]); samples with too few points take the nearest estimate.
-fn half_thickness<const D: usize>(
-    cloud: &CloudResult<D>,
-    local: &[Point<D>],
-    curves: &mut [GraphCurve<D>],
-) {
-    let scale = median_to_half_width(D);
+/// Fills every curve's `half_thickness` from the kept input points assigned to it (`local`,
+/// in the working frame): [`crate::metrics::half_thickness_along`].
+fn half_thickness<const D: usize>(local: &[Point<D>], curves: &mut [GraphCurve<D>]) {
     for c in curves.iter_mut() {
-        let samples = &c.curve.samples;
-        let m = samples.len();
-        let index = PolylineIndex::new(samples, false);
-        let mut per_sample: Vec<Vec<Real>> = vec![Vec::new(); m];
-        for &i in &c.point_indices {
-            if let Some(cl) = index.closest(&local[i as usize]) {
-                let k = if cl.t < 0.5 {
-                    cl.segment
-                } else {
-                    cl.segment + 1
-                };
-                per_sample[k.min(m - 1)].push(cl.distance);
-            }
-        }
-        // A window of about a fortieth of the curve, at least 5 samples.
-        let half_window = (m / 80).max(2);
-        let overall = median_or(&per_sample.concat(), 0.0) * scale;
-        let mut out = Vec::with_capacity(m);
-        let mut window: Vec<Real> = Vec::new();
-        for k in 0..m {
-            window.clear();
-            for j in k.saturating_sub(half_window)..(k + half_window + 1).min(m) {
-                window.extend_from_slice(&per_sample[j]);
-            }
-            out.push(if window.len() >= 8 {
-                median_or(&window, 0.0) * scale
-            } else {
-                overall
-            });
-        }
-        c.half_thickness = out;
+        c.half_thickness = crate::metrics::half_thickness_along(
+            &c.curve.samples,
+            c.point_indices.iter().map(|&i| local[i as usize]),
+        );
+        c.curve.half_thickness = c.half_thickness.clone();
     }
-    let _ = cloud;
 }
 
 /// The curves and nodes of one part.

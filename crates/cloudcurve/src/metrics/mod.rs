@@ -238,3 +238,60 @@ pub fn distance_summary(values: &[Real]) -> Distances {
         percentiles: PERCENTILES.iter().map(|&p| (p, percentile(p))).collect(),
     }
 }
+
+/// Scale from the median distance of a uniform band's points to its centre line to the band's
+/// half-width: 2 in a plane (distances uniform on `[0, r]`), `√2` in a tube
+/// (`P(d < x) = x²/r²`).
+fn median_to_half_width(d: usize) -> Real {
+    if d == 2 {
+        2.0
+    } else {
+        std::f64::consts::SQRT_2
+    }
+}
+
+/// The local half-thickness of a cloud along a fitted curve, one value per sample: the median
+/// distance from the curve (the polyline of `samples`) of the `points` whose foot lies within
+/// a window of samples around it (a fortieth of the curve, at least 5 samples), scaled to a
+/// half-width as for a band uniform across (×2 in 2D, ×√2 in 3D). Samples with fewer than 8
+/// points in their window take the median over all points.
+///
+/// Not in the paper; the "radius" of vessel, cable and tree users.
+pub fn half_thickness_along<const D: usize>(
+    samples: &[Point<D>],
+    points: impl IntoIterator<Item = Point<D>>,
+) -> Vec<Real> {
+    let m = samples.len();
+    if m == 0 {
+        return Vec::new();
+    }
+    let scale = median_to_half_width(D);
+    let index = PolylineIndex::new(samples, false);
+    let mut per_sample: Vec<Vec<Real>> = vec![Vec::new(); m];
+    for p in points {
+        if let Some(cl) = index.closest(&p) {
+            let k = if cl.t < 0.5 {
+                cl.segment
+            } else {
+                cl.segment + 1
+            };
+            per_sample[k.min(m - 1)].push(cl.distance);
+        }
+    }
+    let half_window = (m / 80).max(2);
+    let overall = crate::stats::median_or(&per_sample.concat(), 0.0) * scale;
+    let mut window: Vec<Real> = Vec::new();
+    (0..m)
+        .map(|k| {
+            window.clear();
+            for j in k.saturating_sub(half_window)..(k + half_window + 1).min(m) {
+                window.extend_from_slice(&per_sample[j]);
+            }
+            if window.len() >= 8 {
+                crate::stats::median_or(&window, 0.0) * scale
+            } else {
+                overall
+            }
+        })
+        .collect()
+}

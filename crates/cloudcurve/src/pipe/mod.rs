@@ -401,6 +401,7 @@ pub fn reconstruct_pipe(
                 ..rec.curve.params
             },
             samples: refit.curve.sample(params.spine.samples),
+            half_thickness: Vec::new(),
             closed: refinement.closed,
             ordering: Ordering {
                 fit_points: centroids,
