@@ -99,19 +99,19 @@ fn t_junction() {
 }
 
 #[test]
-#[ignore = "varying thickness with outliers: an arm split off the crossing (3 curves for 2) in 3 of 16 cases"]
+#[ignore = "2 of 16 cases fail, 2D with 3×-varying thickness: Hausdorff 1.53 r, and 6.3 r with outliers (a truncated arm)"]
 fn x_crossing() {
     acceptance(Network::X);
 }
 
 #[test]
-#[ignore = "thin ends of 3×-varying branches and one 20,000-point case: a branch followed over 55–70 %, Hausdorff up to 7 r"]
+#[ignore = "5 of 16 cases fail, mostly 3×-varying thickness: a branch followed over 51–70 % (its thin tip), Hausdorff up to 7 r"]
 fn tree() {
     acceptance(Network::Tree);
 }
 
 #[test]
-#[ignore = "3D with varying thickness: Hausdorff 1.9–2.3 r, coverage 0.94–0.97 near the junctions"]
+#[ignore = "5 of 16 cases fail, 3D with 3×-varying thickness (Hausdorff 1.9–2.3 r, coverage 0.94–0.97 near the junctions) and one at 1.54 r"]
 fn theta() {
     acceptance(Network::Theta);
 }

@@ -331,6 +331,18 @@ fn network_curves<const D: usize>(
 ) -> Result<PartCurves<D>> {
     let h = cloud.params.h;
     let merge = 2.0 * h;
+    // Where the cloud is thicker than usual (a 3×-varying band), so is the smeared blob at a
+    // junction or crossing: a branch between two special nodes is internal to one node when
+    // it is shorter than twice the larger MLS radius at its ends.
+    let node_radius = |u: usize| {
+        let r: Vec<Real> = skel.members[u]
+            .iter()
+            .map(|&i| cloud.thinning.radii[walk.parent(i as usize)])
+            .collect();
+        median_or(&r, h)
+    };
+    let merge_at =
+        |a: usize, z: usize| (2.0 * node_radius(a).max(node_radius(z))).clamp(merge, 1.5 * merge);
     let all = branches(skel);
     // Junction groups: special nodes of degree ≥ 3 joined by branches shorter than `merge`.
     let m = skel.len();
@@ -341,7 +353,7 @@ fn network_curves<const D: usize>(
         if !b.cycle
             && skel.adjacency[a].len() > 2
             && skel.adjacency[z].len() > 2
-            && path_length(skel, &b.path) < merge
+            && path_length(skel, &b.path) < merge_at(a, z)
         {
             sets.union(a as u32, z as u32);
         }
@@ -356,7 +368,7 @@ fn network_curves<const D: usize>(
         if skel.adjacency[a].len() > 2
             && skel.adjacency[z].len() > 2
             && sets.find(a as u32) == sets.find(z as u32)
-            && path_length(skel, &b.path) < merge
+            && path_length(skel, &b.path) < merge_at(a, z)
         {
             internal[bi] = true;
         }
