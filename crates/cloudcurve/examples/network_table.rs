@@ -14,33 +14,8 @@
 use cloudcurve::generate::{
     network2, network3, GenerateParams, Network, NetworkSynthetic, Thickness,
 };
-use cloudcurve::graph::{reconstruct_graph, Graph, GraphParams, NodeKind as GraphNodeKind};
-use cloudcurve::metrics::{compare_network, NodeKind};
+use cloudcurve::graph::{reconstruct_graph, GraphParams};
 use std::time::Instant;
-
-/// The fitted curves and nodes of a graph, as `compare_network` takes them.
-type Answer<const D: usize> = (Vec<(Vec<[f64; D]>, bool)>, Vec<([f64; D], NodeKind)>);
-
-fn answer<const D: usize>(g: &Graph<D>) -> Answer<D> {
-    let fits = g
-        .curves
-        .iter()
-        .map(|c| (c.curve.samples.clone(), c.curve.closed))
-        .collect();
-    let nodes = g
-        .nodes
-        .iter()
-        .map(|n| {
-            let kind = match n.kind {
-                GraphNodeKind::End => NodeKind::End,
-                GraphNodeKind::Junction => NodeKind::Junction,
-                GraphNodeKind::Crossing => NodeKind::Crossing,
-            };
-            (n.position, kind)
-        })
-        .collect();
-    (fits, nodes)
-}
 
 fn row<const D: usize>(
     syn: &NetworkSynthetic<D>,
@@ -65,8 +40,7 @@ fn row<const D: usize>(
         }
     };
     let secs = t.elapsed().as_secs_f64();
-    let (fits, nodes) = answer(&graph);
-    let s = compare_network(&fits, &nodes, syn);
+    let s = graph.compare_with(syn);
     println!(
         "{head} {}/{} | {}/{} | {:.2} | {:.4} | {}/{} | {}/{} | {} | {}/{} | {secs:.2} |",
         s.curves_found,

@@ -12,8 +12,7 @@
 use cloudcurve::generate::{
     network2, network3, GenerateParams, Network, NetworkSynthetic, Thickness,
 };
-use cloudcurve::graph::{reconstruct_graph, GraphParams, NodeKind as GraphNodeKind};
-use cloudcurve::metrics::{compare_network, NodeKind};
+use cloudcurve::graph::{reconstruct_graph, GraphParams};
 
 const SEED: u64 = 11;
 const OUTLIERS: f64 = 0.02;
@@ -27,24 +26,7 @@ fn check<const D: usize>(syn: &NetworkSynthetic<D>, case: &str, outliers: f64) -
         Ok(g) => g,
         Err(e) => return vec![format!("{case}: refused: {e}")],
     };
-    let fits: Vec<_> = graph
-        .curves
-        .iter()
-        .map(|c| (c.curve.samples.clone(), c.curve.closed))
-        .collect();
-    let nodes: Vec<_> = graph
-        .nodes
-        .iter()
-        .map(|n| {
-            let kind = match n.kind {
-                GraphNodeKind::End => NodeKind::End,
-                GraphNodeKind::Junction => NodeKind::Junction,
-                GraphNodeKind::Crossing => NodeKind::Crossing,
-            };
-            (n.position, kind)
-        })
-        .collect();
-    let score = compare_network(&fits, &nodes, syn);
+    let score = graph.compare_with(syn);
     let max_hausdorff = if outliers > 0.0 { 2.0 } else { 1.5 };
     score
         .failures(max_hausdorff, MIN_COVERAGE)

@@ -173,6 +173,35 @@ pub struct Graph<const D: usize> {
     pub noise: Vec<u32>,
 }
 
+impl<const D: usize> Graph<D> {
+    /// Scores the network against a generated one with known truth
+    /// ([`crate::metrics::compare_network`] of its samples and nodes).
+    pub fn compare_with(
+        &self,
+        truth: &crate::generate::network::NetworkSynthetic<D>,
+    ) -> crate::metrics::NetworkScore {
+        use crate::metrics::NodeKind as Kind;
+        let fits: Vec<_> = self
+            .curves
+            .iter()
+            .map(|c| (c.curve.samples.clone(), c.curve.closed))
+            .collect();
+        let nodes: Vec<_> = self
+            .nodes
+            .iter()
+            .map(|n| {
+                let kind = match n.kind {
+                    NodeKind::End => Kind::End,
+                    NodeKind::Junction => Kind::Junction,
+                    NodeKind::Crossing => Kind::Crossing,
+                };
+                (n.position, kind)
+            })
+            .collect();
+        crate::metrics::compare_network(&fits, &nodes, truth)
+    }
+}
+
 /// Reconstructs every curve of a cloud as a network of smooth curves meeting at junctions
 /// and crossings (see the [module docs](self)).
 ///
