@@ -28,6 +28,7 @@
 //! Not in the paper, which assumes one curve per cloud.
 
 mod figure;
+mod refine;
 mod skeleton;
 mod topology;
 

@@ -1,16 +1,18 @@
 //! Parts, branches, node pairing and the per-curve fits of [`super::reconstruct_graph`].
 
+use super::refine::{assign, meeting_position, recentre, Chain, Item, Meeting, Scales};
 use super::skeleton::Skeleton;
 use super::{CurveEnd, Graph, GraphCurve, GraphParams, Node, NodeKind};
 use crate::emst::{components, UnionFind};
 use crate::error::Result;
 use crate::linalg::principal_axes;
 use crate::metrics::PolylineIndex;
+use crate::neighbours::NeighbourIndex;
 use crate::ordering::Ordering;
 use crate::point::{add, dist, dot, normalize, sub, Point, Real};
 use crate::reconstruct::{
-    fit_curve_of, local_frame, order_curve, thin_cloud, CloudResult, ReconstructParams,
-    ORDER_POINTS,
+    fit_curve_of, local_frame, order_curve, thin_cloud, CloudResult, CurveResult,
+    ReconstructParams, ORDER_POINTS,
 };
 use crate::stats::median_or;
 use crate::subset::{working_subset, Subset};
@@ -51,7 +53,7 @@ pub(super) fn run<const D: usize>(
             part_of[k as usize] = part_count as u32;
         }
         let walk = sample.compose(&Subset::from_sorted(part, sample.len()));
-        let found = part_curves(&cloud, &walk, params)?;
+        let found = part_curves(&local, &cloud, &walk, params)?;
         let base = curves.len();
         for mut c in found.curves {
             c.part = part_count;
@@ -125,6 +127,7 @@ struct Arm {
 
 /// The curves of one part (a subset `walk` of the thin cloud).
 fn part_curves<const D: usize>(
+    local: &[Point<D>],
     cloud: &CloudResult<D>,
     walk: &Subset,
     params: &GraphParams,
@@ -165,7 +168,7 @@ fn part_curves<const D: usize>(
             nodes,
         });
     }
-    network_curves(cloud, walk, &pts, &skel, params, &rp)
+    network_curves(local, cloud, walk, &pts, &skel, params, &rp)
 }
 
 /// Share of the median node's thin points below which a branch's nodes hold too few to be part
@@ -320,8 +323,148 @@ struct Group<const D: usize> {
     pairs: Vec<(usize, usize)>,
 }
 
+/// Rounds of [`super::refine`] with every branch its own curve, before the arms are paired.
+const BRANCH_PASSES: usize = 2;
+
+/// Rounds of [`super::refine`] of the paired curves.
+const CURVE_PASSES: usize = 2;
+
+/// A curve to fit: its chain, the thin points naming its ordered points, and how many thin
+/// points its branches hold.
+#[derive(Debug, Clone)]
+struct Plan<const D: usize> {
+    chain: Chain<D>,
+    seeds: Vec<u32>,
+    thin: usize,
+}
+
+/// Fits and refines the curves of one part (see [`super::refine`]).
+struct Refiner<'a, const D: usize> {
+    cloud: &'a CloudResult<D>,
+    walk: &'a Subset,
+    pts: &'a [Point<D>],
+    rp: &'a ReconstructParams,
+    s: Scales,
+    /// The part's input points (those of the walk's thin points), in the working frame.
+    input: Vec<Point<D>>,
+    index: NeighbourIndex<D>,
+    /// The nodes' positions from the skeleton: no node moves further than
+    /// [`Scales::max_move`] from its own.
+    origin: Vec<Point<D>>,
+}
+
+impl<'a, const D: usize> Refiner<'a, D> {
+    fn new(
+        local: &[Point<D>],
+        cloud: &'a CloudResult<D>,
+        walk: &'a Subset,
+        pts: &'a [Point<D>],
+        rp: &'a ReconstructParams,
+        h: Real,
+        groups: &[Group<D>],
+    ) -> Result<Self> {
+        let input: Vec<Point<D>> = (0..walk.len())
+            .map(|i| local[cloud.kept.parent(walk.parent(i))])
+            .collect();
+        let index = NeighbourIndex::new(&input)?;
+        Ok(Refiner {
+            cloud,
+            walk,
+            pts,
+            rp,
+            s: Scales::new(h),
+            input,
+            index,
+            origin: groups.iter().map(|g| g.position).collect(),
+        })
+    }
+
+    fn fit_all(&self, plans: &[Plan<D>], at: &[Point<D>]) -> Result<Vec<CurveResult<D>>> {
+        plans
+            .iter()
+            .map(|p| {
+                let fit = p.chain.fit_points(at, &self.s);
+                let ordering = chain_ordering(
+                    self.cloud,
+                    self.walk,
+                    self.pts,
+                    &p.seeds,
+                    fit,
+                    p.chain.closed,
+                );
+                fit_curve_of(self.cloud, ordering, self.rp, p.thin.max(1))
+            })
+            .collect()
+    }
+
+    /// Fits `plans`, then `passes` times: assigns the input points, recentres the data
+    /// points, moves the nodes `at` and fits again. Returns the last fits.
+    fn refine(
+        &self,
+        plans: &mut [Plan<D>],
+        at: &mut Vec<Point<D>>,
+        passes: usize,
+    ) -> Result<Vec<CurveResult<D>>> {
+        let s = &self.s;
+        let mut fitted = self.fit_all(plans, at)?;
+        for _ in 0..passes {
+            let lines: Vec<PolylineIndex<D>> = fitted
+                .iter()
+                .map(|c| PolylineIndex::new(&c.samples, c.closed))
+                .collect();
+            let owner = assign(&self.input, &lines);
+            for (ci, p) in plans.iter_mut().enumerate() {
+                let c = &fitted[ci];
+                recentre(
+                    &mut p.chain,
+                    ci as u32,
+                    &c.samples,
+                    c.closed,
+                    &self.input,
+                    &self.index,
+                    &owner,
+                    s,
+                );
+                p.chain
+                    .find_tips(ci as u32, &self.input, &self.index, &owner, s);
+            }
+            let mut moved = at.clone();
+            for g in 0..at.len() {
+                let mut meeting = Meeting {
+                    ending: Vec::new(),
+                    through: Vec::new(),
+                };
+                for (ci, p) in plans.iter().enumerate() {
+                    for (end, at_start) in [(p.chain.start, true), (p.chain.end, false)] {
+                        if end == Some(g) {
+                            meeting.ending.extend(
+                                p.chain
+                                    .end_line(at_start, Some(&at[g]), s)
+                                    .map(|e| (e.point, e.along)),
+                            );
+                        }
+                    }
+                    if p.chain.items.contains(&Item::Through(g)) {
+                        meeting.through.push(&fitted[ci].samples);
+                    }
+                }
+                if let Some(q) = meeting_position(&meeting, &at[g], s) {
+                    if dist(&q, &self.origin[g]) <= s.max_move {
+                        moved[g] = q;
+                    }
+                }
+            }
+            *at = moved;
+            fitted = self.fit_all(plans, at)?;
+        }
+        Ok(fitted)
+    }
+}
+
 /// The curves of a part whose skeleton has junctions.
+#[allow(clippy::too_many_arguments)]
 fn network_curves<const D: usize>(
+    local: &[Point<D>],
     cloud: &CloudResult<D>,
     walk: &Subset,
     pts: &[Point<D>],
@@ -407,7 +550,7 @@ fn network_curves<const D: usize>(
             });
         }
     }
-    // Positions and pairing.
+    // Positions: where the arms' lines on the skeleton meet.
     for g in groups.iter_mut() {
         let centre = mean_of(g.nodes.iter().map(|&i| skel.positions[i as usize]));
         let lines: Vec<(Point<D>, Point<D>)> = g
@@ -419,16 +562,75 @@ fn network_curves<const D: usize>(
         if dist(&g.position, &centre) > merge {
             g.position = centre;
         }
-        // Outward directions from the node.
-        let dirs: Vec<Point<D>> = lines
-            .iter()
-            .map(|(c, d)| {
-                let out = sub(c, &g.position);
-                if dot(&out, d) >= 0.0 {
-                    *d
+    }
+    // Every branch its own curve first, refined against the input points: the bands are
+    // separated and the nodes placed before the arms' directions are measured.
+    let refiner = Refiner::new(local, cloud, walk, pts, rp, h, &groups)?;
+    let mut at = refiner.origin.clone();
+    let mut branch_plan: Vec<Option<usize>> = vec![None; all.len()];
+    let mut plans: Vec<Plan<D>> = Vec::new();
+    for (bi, b) in all.iter().enumerate() {
+        if internal[bi] {
+            continue;
+        }
+        let group =
+            |u: u32| (group_of[u as usize] != u32::MAX).then(|| group_of[u as usize] as usize);
+        let mut plan = Plan {
+            chain: Chain {
+                data: Vec::new(),
+                items: Vec::new(),
+                start: if b.cycle { None } else { group(b.path[0]) },
+                end: if b.cycle {
+                    None
                 } else {
-                    d.map(|x| -x)
-                }
+                    group(b.path[b.path.len() - 1])
+                },
+                closed: b.cycle,
+                tips: [None; 2],
+            },
+            seeds: Vec::new(),
+            thin: 0,
+        };
+        for &u in &b.path {
+            let u = u as usize;
+            plan.thin += skel.members[u].len();
+            if group_of[u] == u32::MAX {
+                plan.chain.items.push(Item::Data(plan.chain.data.len()));
+                plan.chain.data.push(skel.positions[u]);
+                plan.seeds.push(skel.members[u][0]);
+            }
+        }
+        if plan.seeds.is_empty() {
+            plan.seeds.push(skel.members[b.path[0] as usize][0]);
+        }
+        if plan.chain.fit_points(&at, &refiner.s).len() < 2 {
+            continue;
+        }
+        branch_plan[bi] = Some(plans.len());
+        plans.push(plan);
+    }
+    refiner.refine(&mut plans, &mut at, BRANCH_PASSES)?;
+    // Pairing, by the refined arms' directions.
+    for (gi, g) in groups.iter_mut().enumerate() {
+        let dirs: Vec<Point<D>> = g
+            .arms
+            .iter()
+            .map(|arm| {
+                branch_plan[arm.branch]
+                    .and_then(|k| {
+                        plans[k]
+                            .chain
+                            .end_line(arm.at_start, Some(&at[gi]), &refiner.s)
+                    })
+                    .map(|e| e.along.map(|x| -x))
+                    .unwrap_or_else(|| {
+                        let (c, d) = arm_line(skel, &all[arm.branch], arm.at_start, h);
+                        if dot(&sub(&c, &at[gi]), &d) >= 0.0 {
+                            d
+                        } else {
+                            d.map(|x| -x)
+                        }
+                    })
             })
             .collect();
         g.pairs = pair_arms(&dirs, params.max_turn_degrees);
@@ -470,54 +672,47 @@ fn network_curves<const D: usize>(
         }
     }
     // One chain: a list of (branch, forward) and the groups passed, ends included.
-    struct Chain {
+    struct Walked {
         steps: Vec<(usize, bool)>,
         start_group: Option<usize>,
         end_group: Option<usize>,
-        through: Vec<usize>,
         closed: bool,
     }
-    let mut chains: Vec<Chain> = Vec::new();
-    let follow = |bi: usize, forward: bool, done: &mut Vec<bool>| -> Chain {
+    let mut chains: Vec<Walked> = Vec::new();
+    let follow = |bi: usize, forward: bool, done: &mut Vec<bool>| -> Walked {
         let start_group = arm_group(bi, forward).map(|(g, _)| g);
         let mut steps = Vec::new();
-        let mut through = Vec::new();
         let (mut cur, mut fwd) = (bi, forward);
         loop {
             done[cur] = true;
             steps.push((cur, fwd));
             // The far end of this branch.
             let Some((g, k)) = arm_group(cur, !fwd) else {
-                return Chain {
+                return Walked {
                     steps,
                     start_group,
                     end_group: None,
-                    through,
                     closed: false,
                 };
             };
             match partner(g, k) {
                 Some(next) if !done[next.branch] => {
-                    through.push(g);
                     cur = next.branch;
                     fwd = next.at_start;
                 }
                 Some(next) if next.branch == bi && next.at_start == forward => {
-                    through.push(g);
-                    return Chain {
+                    return Walked {
                         steps,
                         start_group: None,
                         end_group: None,
-                        through,
                         closed: true,
                     };
                 }
                 _ => {
-                    return Chain {
+                    return Walked {
                         steps,
                         start_group,
                         end_group: Some(g),
-                        through,
                         closed: false,
                     };
                 }
@@ -544,15 +739,68 @@ fn network_curves<const D: usize>(
             chains.push(follow(bi, true, &mut done));
         }
     }
-    // Plain cycles (no special node): closed curves.
-    let cycles: Vec<usize> = (0..all.len()).filter(|&bi| all[bi].cycle).collect();
+    // The curves: the chains of refined branches, refined again as wholes.
+    let mut curve_plans: Vec<Plan<D>> = Vec::new();
+    for chain in &chains {
+        let mut plan = Plan {
+            chain: Chain {
+                data: Vec::new(),
+                items: Vec::new(),
+                start: chain.start_group,
+                end: chain.end_group,
+                closed: chain.closed,
+                tips: [None; 2],
+            },
+            seeds: Vec::new(),
+            thin: 0,
+        };
+        for (si, &(bi, fwd)) in chain.steps.iter().enumerate() {
+            if let Some(k) = branch_plan[bi] {
+                let bp = &plans[k];
+                let order: Vec<usize> = if fwd {
+                    (0..bp.chain.data.len()).collect()
+                } else {
+                    (0..bp.chain.data.len()).rev().collect()
+                };
+                for j in order {
+                    plan.chain.items.push(Item::Data(plan.chain.data.len()));
+                    plan.chain.data.push(bp.chain.data[j]);
+                }
+                if fwd {
+                    plan.seeds.extend(bp.seeds.iter().copied());
+                } else {
+                    plan.seeds.extend(bp.seeds.iter().rev().copied());
+                }
+                plan.thin += bp.thin;
+            }
+            if si + 1 < chain.steps.len() || chain.closed {
+                let path = &all[bi].path;
+                let far = if fwd { path[path.len() - 1] } else { path[0] } as usize;
+                if group_of[far] != u32::MAX {
+                    plan.chain.items.push(Item::Through(group_of[far] as usize));
+                }
+            }
+        }
+        if plan.seeds.is_empty() || plan.chain.fit_points(&at, &refiner.s).len() < 2 {
+            continue;
+        }
+        curve_plans.push(plan);
+    }
+    // Plain cycles (no special node): closed curves, already refined.
+    for (bi, b) in all.iter().enumerate() {
+        if let (true, Some(k)) = (b.cycle, branch_plan[bi]) {
+            curve_plans.push(plans[k].clone());
+        }
+    }
+    let mut plans = curve_plans;
+    let fitted = refiner.refine(&mut plans, &mut at, CURVE_PASSES)?;
 
-    // Fit every chain.
     let mut curves = Vec::new();
     let mut nodes: Vec<Node<D>> = groups
         .iter()
-        .map(|g| Node {
-            position: g.position,
+        .zip(&at)
+        .map(|(g, &position)| Node {
+            position,
             kind: if g.arms.len() >= 4 && 2 * g.pairs.len() == g.arms.len() {
                 NodeKind::Crossing
             } else {
@@ -561,93 +809,37 @@ fn network_curves<const D: usize>(
             curves: Vec::new(),
         })
         .collect();
-    let keep_off = 1.5 * h;
-    for chain in &chains {
-        // Skeleton nodes along the chain, without the group nodes and those within
-        // `keep_off` of a group's position; group positions in their place.
-        let mut fit: Vec<Point<D>> = Vec::new();
-        let mut seeds: Vec<u32> = Vec::new();
-        let push_group = |g: usize, fit: &mut Vec<Point<D>>| fit.push(groups[g].position);
-        if let Some(g) = chain.start_group {
-            push_group(g, &mut fit);
-        }
-        for (si, &(bi, fwd)) in chain.steps.iter().enumerate() {
-            let path: Vec<u32> = if fwd {
-                all[bi].path.clone()
-            } else {
-                all[bi].path.iter().rev().copied().collect()
-            };
-            let near_group = |p: &Point<D>| groups.iter().any(|g| dist(&g.position, p) < keep_off);
-            for &u in &path {
-                let u = u as usize;
-                if group_of[u] != u32::MAX || near_group(&skel.positions[u]) {
-                    continue;
-                }
-                fit.push(skel.positions[u]);
-                seeds.push(skel.members[u][0]);
-            }
-            if si + 1 < chain.steps.len() || chain.closed {
-                // Passing through the group at the far end of this branch.
-                let far = path[path.len() - 1] as usize;
-                if group_of[far] != u32::MAX {
-                    push_group(group_of[far] as usize, &mut fit);
-                }
-            }
-        }
-        if let Some(g) = chain.end_group {
-            push_group(g, &mut fit);
-        }
-        if chain.closed && fit.len() > 1 && dist(&fit[0], &fit[fit.len() - 1]) < 1e-12 {
-            fit.pop();
-        }
-        if fit.len() < 2 {
-            continue;
-        }
-        let ordering = chain_ordering(cloud, walk, pts, &seeds, fit, chain.closed);
-        let thin_in_chain: usize = chain
-            .steps
-            .iter()
-            .flat_map(|&(bi, _)| all[bi].path.iter())
-            .map(|&u| skel.members[u as usize].len())
-            .sum();
-        let curve = fit_curve_of(cloud, ordering, rp, thin_in_chain.max(1))?;
+    for (p, curve) in plans.iter().zip(fitted) {
         let ci = curves.len();
+        let chain = &p.chain;
         let (first, last) = (curve.samples[0], curve.samples[curve.samples.len() - 1]);
         if !chain.closed {
-            match chain.start_group {
-                Some(g) => nodes[g].curves.push((ci, CurveEnd::Start)),
-                None => nodes.push(Node {
-                    position: first,
-                    kind: NodeKind::End,
-                    curves: vec![(ci, CurveEnd::Start)],
-                }),
-            }
-            match chain.end_group {
-                Some(g) => nodes[g].curves.push((ci, CurveEnd::End)),
-                None => nodes.push(Node {
-                    position: last,
-                    kind: NodeKind::End,
-                    curves: vec![(ci, CurveEnd::End)],
-                }),
+            for (group, end, position) in [
+                (chain.start, CurveEnd::Start, first),
+                (chain.end, CurveEnd::End, last),
+            ] {
+                match group {
+                    Some(g) => nodes[g].curves.push((ci, end)),
+                    None => nodes.push(Node {
+                        position,
+                        kind: NodeKind::End,
+                        curves: vec![(ci, end)],
+                    }),
+                }
             }
         }
-        for &g in &chain.through {
+        let mut passed: Vec<usize> = chain
+            .items
+            .iter()
+            .filter_map(|it| match it {
+                Item::Through(g) => Some(*g),
+                Item::Data(_) => None,
+            })
+            .collect();
+        passed.dedup();
+        for g in passed {
             nodes[g].curves.push((ci, CurveEnd::Through));
         }
-        curves.push(GraphCurve {
-            curve,
-            half_thickness: Vec::new(),
-            point_indices: Vec::new(),
-            part: 0,
-        });
-    }
-    for &bi in &cycles {
-        let path = &all[bi].path;
-        let fit: Vec<Point<D>> = path.iter().map(|&u| skel.positions[u as usize]).collect();
-        let seeds: Vec<u32> = path.iter().map(|&u| skel.members[u as usize][0]).collect();
-        let ordering = chain_ordering(cloud, walk, pts, &seeds, fit, true);
-        let thin_in: usize = path.iter().map(|&u| skel.members[u as usize].len()).sum();
-        let curve = fit_curve_of(cloud, ordering, rp, thin_in.max(1))?;
         curves.push(GraphCurve {
             curve,
             half_thickness: Vec::new(),
@@ -840,7 +1032,7 @@ fn arm_line<const D: usize>(
 
 /// The point nearest (least squares) to the lines `(point, unit direction)`; `None` when the
 /// lines are (nearly) parallel.
-fn meeting_point<const D: usize>(lines: &[(Point<D>, Point<D>)]) -> Option<Point<D>> {
+pub(super) fn meeting_point<const D: usize>(lines: &[(Point<D>, Point<D>)]) -> Option<Point<D>> {
     let mut a = [[0.0; D]; D];
     let mut rhs = [0.0; D];
     for (c, d) in lines {
