@@ -55,29 +55,43 @@ pub(super) struct Chain<const D: usize> {
 /// Distances of the refinement, all derived from the ordering radius `h`.
 #[derive(Debug, Clone, Copy)]
 pub(super) struct Scales {
-    /// Data points closer than this to a node of their chain are left out of the fit.
+    /// Data points closer than this to a node their chain ends at are left out of the fit.
     pub(super) keep_off: Real,
+    /// Data points closer than this to a node their chain passes are left out of the fit.
+    pub(super) pass_off: Real,
     /// Spacing of the points that fill the gap at a node.
     pub(super) spacing: Real,
+    /// Largest gap, along a free end's direction, between the input points that carry the
+    /// end on.
+    pub(super) tip_gap: Real,
     /// Half-width, along the curve, of the slab of input points that centres a data point.
     pub(super) slab: Real,
+    /// How far along the curve from a data point's own place its foot is sought.
+    pub(super) window: Real,
     /// Largest distance, across the curve, of an input point that centres a data point.
     pub(super) reach: Real,
     /// Arc length of data used for the line of a curve ending at a node.
     pub(super) arm: Real,
     /// Farthest a node moves from where the skeleton put it.
     pub(super) max_move: Real,
+    /// Curves ending on a passing curve further apart than this along it end at separate
+    /// nodes.
+    pub(super) split: Real,
 }
 
 impl Scales {
     pub(super) fn new(h: Real) -> Self {
         Scales {
             keep_off: 1.5 * h,
+            pass_off: 0.5 * h,
             spacing: 0.5 * h,
             slab: 0.5 * h,
+            tip_gap: h,
             reach: h,
+            window: 3.0 * h,
             arm: 3.0 * h,
             max_move: 4.0 * h,
+            split: 2.0 * h,
         }
     }
 }
@@ -96,19 +110,20 @@ impl<const D: usize> Chain<D> {
             /// One or more passed nodes with no kept data point between them.
             Gap(Point<D>),
         }
-        let own: Vec<usize> = self
+        let own: Vec<(usize, Real)> = self
             .start
             .into_iter()
             .chain(self.end)
+            .map(|g| (g, s.keep_off))
             .chain(self.items.iter().filter_map(|it| match it {
-                Item::Through(g) => Some(*g),
+                Item::Through(g) => Some((*g, s.pass_off)),
                 Item::Data(_) => None,
             }))
             .collect();
         let kept: Vec<bool> = self
             .data
             .iter()
-            .map(|p| own.iter().all(|&g| dist(&nodes[g], p) >= s.keep_off))
+            .map(|p| own.iter().all(|&(g, off)| dist(&nodes[g], p) >= off))
             .collect();
         let mut seq: Vec<E<D>> = Vec::new();
         if let Some(g) = self.start {
@@ -240,13 +255,13 @@ impl<const D: usize> Chain<D> {
     /// stop short of a band's end (the last skeleton node is a mean of thin points, and MLS
     /// thinning pulls a band's end inwards), so the end moves on along the data's direction
     /// over the input points assigned to the chain (curve `id`) within `reach` across, as long
-    /// as they follow each other less than `spacing` apart along it.
+    /// as they follow each other less than `tip_gap` apart along it.
     pub(super) fn find_tips(
         &mut self,
         id: u32,
         points: &[Point<D>],
         index: &NeighbourIndex<D>,
-        owner: &[u32],
+        owner: &[(u32, Point<D>)],
         s: &Scales,
     ) {
         if self.closed {
@@ -267,7 +282,7 @@ impl<const D: usize> Chain<D> {
             let (p0, dir) = (line.point, line.at_node);
             let mut along: Vec<Real> = Vec::new();
             index.for_each_within(&p0, s.max_move, |j, _| {
-                if owner[j] != id {
+                if owner[j].0 != id {
                     return;
                 }
                 let v = sub(&points[j], &p0);
@@ -279,7 +294,7 @@ impl<const D: usize> Chain<D> {
             along.sort_by(Real::total_cmp);
             let mut reach = 0.0;
             for t in along {
-                if t - reach > s.spacing {
+                if t - reach > s.tip_gap {
                     break;
                 }
                 reach = t;
@@ -479,23 +494,35 @@ fn fill_hermite<const D: usize>(
 }
 
 /// The nearest curve of every point (`u32::MAX` when there is none), by the curves' sample
-/// polylines.
-pub(super) fn assign<const D: usize>(points: &[Point<D>], curves: &[PolylineIndex<D>]) -> Vec<u32> {
+/// polylines, with the point's foot on it.
+pub(super) fn assign<const D: usize>(
+    points: &[Point<D>],
+    curves: &[(PolylineIndex<D>, &[Point<D>])],
+) -> Vec<(u32, Point<D>)> {
     points
         .par_iter()
         .map(|p| {
-            curves
-                .iter()
-                .enumerate()
-                .map(|(ci, ix)| (ix.distance(p), ci))
-                .min_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)))
-                .map_or(u32::MAX, |(_, ci)| ci as u32)
+            let mut best: Option<(Real, u32, Point<D>)> = None;
+            for (ci, (ix, samples)) in curves.iter().enumerate() {
+                let Some(cl) = ix.closest(p) else { continue };
+                if best.is_none_or(|b| cl.distance < b.0) {
+                    let j = (cl.segment + 1) % samples.len();
+                    best = Some((
+                        cl.distance,
+                        ci as u32,
+                        lerp(&samples[cl.segment], &samples[j], cl.t),
+                    ));
+                }
+            }
+            best.map_or((u32::MAX, *p), |b| (b.1, b.2))
         })
         .collect()
 }
 
 /// Moves every data point of `chain` (curve `id`, sample polyline `samples`) to the centre,
-/// across the curve, of the points assigned to it in the slab around its foot on the curve.
+/// across the curve, of the points assigned to it whose feet lie in the slab around its own
+/// foot (so that where a curve passes near itself, as a figure eight does, the other pass's
+/// points do not count).
 pub(super) fn recentre<const D: usize>(
     chain: &mut Chain<D>,
     id: u32,
@@ -503,29 +530,72 @@ pub(super) fn recentre<const D: usize>(
     closed: bool,
     points: &[Point<D>],
     index: &NeighbourIndex<D>,
-    owner: &[u32],
+    owner: &[(u32, Point<D>)],
     s: &Scales,
 ) {
-    let line = PolylineIndex::new(samples, closed);
     let m = samples.len();
+    if m < 2 || chain.data.is_empty() {
+        return;
+    }
     let radius = (s.slab * s.slab + s.reach * s.reach).sqrt();
+    // Each data point's foot is sought near its own place along the curve (its share of the
+    // data's arc length), not anywhere: a curve that returns to a node (a loop, a figure
+    // eight's lobe) passes near itself there.
+    let along = |pts: &[Point<D>]| -> Vec<Real> {
+        let mut acc = vec![0.0; pts.len()];
+        for k in 1..pts.len() {
+            acc[k] = acc[k - 1] + dist(&pts[k - 1], &pts[k]);
+        }
+        acc
+    };
+    let data_arc = along(&chain.data);
+    let sample_arc = along(samples);
+    let (data_len, sample_len) = (
+        data_arc[data_arc.len() - 1].max(Real::MIN_POSITIVE),
+        sample_arc[m - 1],
+    );
+    let segments = if closed { m } else { m - 1 };
     let moved: Vec<Point<D>> = chain
         .data
         .par_iter()
-        .map(|q| {
-            let Some(cl) = line.closest(q) else {
+        .enumerate()
+        .map(|(k, q)| {
+            let target = data_arc[k] / data_len * sample_len;
+            let mut best: Option<(Real, usize, Real)> = None;
+            for seg in 0..segments {
+                let (a, b) = (&samples[seg], &samples[(seg + 1) % m]);
+                let mut off = (sample_arc[seg] - target).abs();
+                if closed {
+                    off = off.min(sample_len - off);
+                }
+                if off > s.window {
+                    continue;
+                }
+                let e = sub(b, a);
+                let ee = dot(&e, &e);
+                let t = if ee > 0.0 {
+                    (dot(&sub(q, a), &e) / ee).clamp(0.0, 1.0)
+                } else {
+                    0.0
+                };
+                let d = dist(q, &lerp(a, b, t));
+                if best.is_none_or(|x| d < x.0) {
+                    best = Some((d, seg, t));
+                }
+            }
+            let Some((_, seg, tt)) = best else {
                 return *q;
             };
-            let a = samples[cl.segment];
-            let b = samples[(cl.segment + 1) % m];
-            let foot = lerp(&a, &b, cl.t);
+            let a = samples[seg];
+            let b = samples[(seg + 1) % m];
+            let foot = lerp(&a, &b, tt);
             let Some(t) = normalize(&sub(&b, &a)) else {
                 return *q;
             };
             let mut sum = [0.0; D];
             let mut count = 0usize;
             index.for_each_within(&foot, radius, |j, _| {
-                if owner[j] != id {
+                if owner[j].0 != id || dist(&owner[j].1, &foot) > s.slab {
                     return;
                 }
                 let v = sub(&points[j], &foot);
@@ -592,6 +662,22 @@ pub(super) fn meeting_position<const D: usize>(
         None
     }?;
     (dist(&found, at) <= s.max_move).then_some(found)
+}
+
+/// Where the line `(c, d)` of a curve ending near `at` meets the nearest of the passing
+/// curves `through` (`None` when none passes ahead of it nearby).
+pub(super) fn hit_through<const D: usize>(
+    c: &Point<D>,
+    d: &Point<D>,
+    through: &[&[Point<D>]],
+    at: &Point<D>,
+    s: &Scales,
+) -> Option<Point<D>> {
+    through
+        .iter()
+        .filter_map(|poly| line_meets_polyline(c, d, poly, at, 2.0 * s.max_move))
+        .min_by(|a, b| a.0.total_cmp(&b.0))
+        .map(|x| x.1)
 }
 
 /// The point of `poly` (within `near` of `at`) closest to the line `(c, d)` ahead of `c`

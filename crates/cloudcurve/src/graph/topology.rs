@@ -1,6 +1,8 @@
 //! Parts, branches, node pairing and the per-curve fits of [`super::reconstruct_graph`].
 
-use super::refine::{assign, meeting_position, recentre, Chain, Item, Meeting, Scales};
+use super::refine::{
+    assign, hit_through, meeting_position, recentre, Chain, Item, Meeting, Scales,
+};
 use super::skeleton::Skeleton;
 use super::{CurveEnd, Graph, GraphCurve, GraphParams, Node, NodeKind};
 use crate::emst::{components, UnionFind};
@@ -9,7 +11,7 @@ use crate::linalg::principal_axes;
 use crate::metrics::PolylineIndex;
 use crate::neighbours::NeighbourIndex;
 use crate::ordering::Ordering;
-use crate::point::{add, dist, dot, normalize, sub, Point, Real};
+use crate::point::{add, dist, dot, norm, normalize, sub, Point, Real};
 use crate::reconstruct::{
     fit_curve_of, local_frame, order_curve, thin_cloud, CloudResult, CurveResult,
     ReconstructParams, ORDER_POINTS,
@@ -399,18 +401,22 @@ impl<'a, const D: usize> Refiner<'a, D> {
 
     /// Fits `plans`, then `passes` times: assigns the input points, recentres the data
     /// points, moves the nodes `at` and fits again. Returns the last fits.
+    ///
+    /// A node whose ending curves meet a passing curve far apart along it is split: node
+    /// `origin.len() + k` is split off group `split[k]`.
     fn refine(
         &self,
         plans: &mut [Plan<D>],
         at: &mut Vec<Point<D>>,
+        split: &mut Vec<usize>,
         passes: usize,
     ) -> Result<Vec<CurveResult<D>>> {
         let s = &self.s;
         let mut fitted = self.fit_all(plans, at)?;
         for _ in 0..passes {
-            let lines: Vec<PolylineIndex<D>> = fitted
+            let lines: Vec<(PolylineIndex<D>, &[Point<D>])> = fitted
                 .iter()
-                .map(|c| PolylineIndex::new(&c.samples, c.closed))
+                .map(|c| (PolylineIndex::new(&c.samples, c.closed), &c.samples[..]))
                 .collect();
             let owner = assign(&self.input, &lines);
             for (ci, p) in plans.iter_mut().enumerate() {
@@ -430,26 +436,64 @@ impl<'a, const D: usize> Refiner<'a, D> {
             }
             let mut moved = at.clone();
             for g in 0..at.len() {
-                let mut meeting = Meeting {
-                    ending: Vec::new(),
-                    through: Vec::new(),
+                let home = if g < self.origin.len() {
+                    g
+                } else {
+                    split[g - self.origin.len()]
                 };
+                // The curves ending at the node (plan, which end, approach) and passing.
+                let mut ends: Vec<(usize, bool, (Point<D>, Point<D>))> = Vec::new();
+                let mut through: Vec<&[Point<D>]> = Vec::new();
                 for (ci, p) in plans.iter().enumerate() {
                     for (end, at_start) in [(p.chain.start, true), (p.chain.end, false)] {
                         if end == Some(g) {
-                            meeting.ending.extend(
-                                p.chain
-                                    .end_line(at_start, Some(&at[g]), s)
-                                    .map(|e| (e.point, e.along)),
-                            );
+                            if let Some(e) = p.chain.end_line(at_start, Some(&at[g]), s) {
+                                ends.push((ci, at_start, (e.point, e.along)));
+                            }
                         }
                     }
-                    if p.chain.items.contains(&Item::Through(g)) {
-                        meeting.through.push(&fitted[ci].samples);
+                    if p.chain.items.contains(&Item::Through(home)) {
+                        through.push(&fitted[ci].samples);
                     }
                 }
+                // Curves ending on a passing curve far apart along it: one node each (a
+                // junction group that held two side branches).
+                let hits: Vec<Option<Point<D>>> = ends
+                    .iter()
+                    .map(|(_, _, (c, d))| hit_through(c, d, &through, &at[g], s))
+                    .collect();
+                let mut clusters: Vec<(Point<D>, Vec<usize>)> = Vec::new();
+                for (k, hit) in hits.iter().enumerate() {
+                    let Some(q) = hit else { continue };
+                    match clusters.iter_mut().find(|(c, _)| dist(c, q) <= s.split) {
+                        Some((_, members)) => members.push(k),
+                        None => clusters.push((*q, vec![k])),
+                    }
+                }
+                if clusters.len() > 1 {
+                    for (q, members) in clusters.iter().skip(1) {
+                        let node = moved.len();
+                        moved.push(*q);
+                        split.push(home);
+                        for &k in members {
+                            let (ci, at_start, _) = ends[k];
+                            if at_start {
+                                plans[ci].chain.start = Some(node);
+                            } else {
+                                plans[ci].chain.end = Some(node);
+                            }
+                        }
+                    }
+                    let first: Vec<(Point<D>, Point<D>)> =
+                        clusters[0].1.iter().map(|&k| ends[k].2).collect();
+                    ends.retain(|e| first.iter().any(|f| f.0 == e.2 .0));
+                }
+                let meeting = Meeting {
+                    ending: ends.iter().map(|e| e.2).collect(),
+                    through,
+                };
                 if let Some(q) = meeting_position(&meeting, &at[g], s) {
-                    if dist(&q, &self.origin[g]) <= s.max_move {
+                    if dist(&q, &self.origin[home]) <= s.max_move {
                         moved[g] = q;
                     }
                 }
@@ -565,7 +609,7 @@ fn network_curves<const D: usize>(
     }
     // Every branch its own curve first, refined against the input points: the bands are
     // separated and the nodes placed before the arms' directions are measured.
-    let refiner = Refiner::new(local, cloud, walk, pts, rp, h, &groups)?;
+    let mut refiner = Refiner::new(local, cloud, walk, pts, rp, h, &groups)?;
     let mut at = refiner.origin.clone();
     let mut branch_plan: Vec<Option<usize>> = vec![None; all.len()];
     let mut plans: Vec<Plan<D>> = Vec::new();
@@ -609,13 +653,97 @@ fn network_curves<const D: usize>(
         branch_plan[bi] = Some(plans.len());
         plans.push(plan);
     }
-    refiner.refine(&mut plans, &mut at, BRANCH_PASSES)?;
+    let mut split: Vec<usize> = Vec::new();
+    refiner.refine(&mut plans, &mut at, &mut split, BRANCH_PASSES)?;
+    // Nodes the refinement brought together (the two halves of a thick crossing) are one.
+    let mut sets = UnionFind::new(groups.len());
+    let mut joined = vec![false; all.len()];
+    for (bi, b) in all.iter().enumerate() {
+        if b.cycle || internal[bi] {
+            continue;
+        }
+        let (ga, gz) = (
+            group_of[b.path[0] as usize],
+            group_of[b.path[b.path.len() - 1] as usize],
+        );
+        if ga != u32::MAX
+            && gz != u32::MAX
+            && ga != gz
+            && dist(&at[ga as usize], &at[gz as usize]) < merge
+        {
+            sets.union(ga, gz);
+            joined[bi] = true;
+        }
+    }
+    if joined.iter().any(|&j| j) {
+        let mut new_of = vec![usize::MAX; groups.len()];
+        let mut merged: Vec<Group<D>> = Vec::new();
+        let mut sums: Vec<(Point<D>, Real)> = Vec::new();
+        for g in 0..groups.len() {
+            let root = sets.find(g as u32) as usize;
+            if new_of[root] == usize::MAX {
+                new_of[root] = merged.len();
+                merged.push(Group {
+                    nodes: Vec::new(),
+                    arms: Vec::new(),
+                    position: [0.0; D],
+                    pairs: Vec::new(),
+                });
+                sums.push(([0.0; D], 0.0));
+            }
+            let k = new_of[root];
+            new_of[g] = k;
+            merged[k].nodes.extend(groups[g].nodes.iter().copied());
+            merged[k]
+                .arms
+                .extend(groups[g].arms.iter().filter(|a| !joined[a.branch]).copied());
+            sums[k].0 = add(&sums[k].0, &at[g]);
+            sums[k].1 += 1.0;
+        }
+        for (k, g) in merged.iter_mut().enumerate() {
+            g.position = sums[k].0.map(|x| x / sums[k].1);
+        }
+        for (bi, &j) in joined.iter().enumerate() {
+            if j {
+                internal[bi] = true;
+                branch_plan[bi] = None;
+            }
+        }
+        for x in group_of.iter_mut() {
+            if *x != u32::MAX {
+                *x = new_of[*x as usize] as u32;
+            }
+        }
+        for p in plans.iter_mut() {
+            p.chain.start = p.chain.start.map(|g| new_of[g]);
+            p.chain.end = p.chain.end.map(|g| new_of[g]);
+        }
+        groups = merged;
+        at = groups.iter().map(|g| g.position).collect();
+        refiner.origin = at.clone();
+    }
     // Pairing, by the refined arms' directions.
     for (gi, g) in groups.iter_mut().enumerate() {
         let dirs: Vec<Point<D>> = g
             .arms
             .iter()
             .map(|arm| {
+                // A short branch between two nodes: the chord between them (too few data
+                // points to measure its own direction, and those few near the nodes).
+                let path = &all[arm.branch].path;
+                let far = if arm.at_start {
+                    path[path.len() - 1]
+                } else {
+                    path[0]
+                } as usize;
+                if group_of[far] != u32::MAX && group_of[far] as usize != gi {
+                    let chord = sub(&at[group_of[far] as usize], &at[gi]);
+                    if norm(&chord) < 2.0 * refiner.s.arm {
+                        if let Some(d) = normalize(&chord) {
+                            return d;
+                        }
+                    }
+                }
                 branch_plan[arm.branch]
                     .and_then(|k| {
                         plans[k]
@@ -793,7 +921,7 @@ fn network_curves<const D: usize>(
         }
     }
     let mut plans = curve_plans;
-    let fitted = refiner.refine(&mut plans, &mut at, CURVE_PASSES)?;
+    let fitted = refiner.refine(&mut plans, &mut at, &mut split, CURVE_PASSES)?;
 
     let mut curves = Vec::new();
     let mut nodes: Vec<Node<D>> = groups
@@ -809,6 +937,14 @@ fn network_curves<const D: usize>(
             curves: Vec::new(),
         })
         .collect();
+    // Nodes split off a group: junctions on the group's passing curves.
+    for _ in &split {
+        nodes.push(Node {
+            position: at[nodes.len()],
+            kind: NodeKind::Junction,
+            curves: Vec::new(),
+        });
+    }
     for (p, curve) in plans.iter().zip(fitted) {
         let ci = curves.len();
         let chain = &p.chain;
@@ -839,6 +975,11 @@ fn network_curves<const D: usize>(
         passed.dedup();
         for g in passed {
             nodes[g].curves.push((ci, CurveEnd::Through));
+            for (k, &home) in split.iter().enumerate() {
+                if home == g {
+                    nodes[groups.len() + k].curves.push((ci, CurveEnd::Through));
+                }
+            }
         }
         curves.push(GraphCurve {
             curve,
