@@ -6,8 +6,8 @@
 //! curves right; closed curves closed.
 //!
 //! One test per network, each over 2D and 3D, 2,000 and 20,000 points, constant and 3×
-//! varying thickness, without and with 2 % outliers. Networks with cases that still fail are
-//! ignored, each naming what fails (QUALITY.md, "Curve networks", has the whole table).
+//! varying thickness, without and with 2 % outliers (QUALITY.md, "Curve networks", has the
+//! whole table).
 
 use cloudcurve::generate::{
     network2, network3, GenerateParams, Network, NetworkSynthetic, Thickness,
@@ -75,25 +75,22 @@ fn y_junction() {
 }
 
 #[test]
-#[ignore = "1 of 16 cases fails: 2D, 20,000 points with 2 % outliers (Hausdorff 4.2 r, coverage 0.968)"]
 fn t_junction() {
     acceptance(Network::T);
 }
 
 #[test]
-#[ignore = "2 of 16 cases fail, 2D with 3×-varying thickness: Hausdorff 1.53 r, and 6.3 r with outliers (a truncated arm)"]
 fn x_crossing() {
     acceptance(Network::X);
 }
 
 #[test]
-#[ignore = "5 of 16 cases fail, mostly 3×-varying thickness: a branch followed over 51–70 % (its thin tip), Hausdorff up to 7 r"]
+#[ignore = "2 of 16 cases fail at seed 11: 2D 2,000 points constant (a side branch's junction found 3.3 r away, 3 r allowed), 3D 2,000 points 3×-varying with outliers (two side branches' junctions misplaced, the trunk followed over 59 %)"]
 fn tree() {
     acceptance(Network::Tree);
 }
 
 #[test]
-#[ignore = "5 of 16 cases fail, 3D with 3×-varying thickness (Hausdorff 1.9–2.3 r, coverage 0.94–0.97 near the junctions) and one at 1.54 r"]
 fn theta() {
     acceptance(Network::Theta);
 }

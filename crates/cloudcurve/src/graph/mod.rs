@@ -16,11 +16,17 @@
 //! 4. **Curves**: at every node the arms are paired by smallest turn; an arm that is the
 //!    smooth continuation of another (turn below [`GraphParams::max_turn_degrees`]) continues
 //!    through the node. So an X is two curves, a T the bar plus the stem, a circle with a
-//!    chord the closed circle plus the chord. The node position is where the arms' lines meet
+//!    chord the closed circle plus the chord. The node position is where the arms meet
 //!    (the thin cloud itself is smeared there, its neighbourhoods not elongated).
-//! 5. **Fit**: each curve's thin points are ordered along its branches and fitted as
-//!    [`crate::reconstruct::fit_curve`] does; a curve ending at a junction interpolates the
-//!    junction point (G0), with tangents that follow the data.
+//! 5. **Fit and refinement** (`refine`): each curve's skeleton nodes, in order along its
+//!    branches, are fitted as [`crate::reconstruct::fit_curve`] does, then refined against
+//!    the input points: every point is assigned to its nearest curve, the fit points move to
+//!    the centre of their assigned points across the band, every node moves to where its
+//!    curves meet and free ends are carried on to the band's end. Each branch is refined on
+//!    its own before the arms are paired (so the pairing sees the separated bands, not the
+//!    smeared thin cloud), then each curve as a whole. A curve ending at a junction
+//!    interpolates the junction point (G0), with tangents that follow the data; a curve
+//!    passing through bridges the node's blob by a cubic Hermite arc.
 //!
 //! A part without junctions is ordered by the paper's walk exactly as [`crate::reconstruct`]
 //! does, so a cloud that is one curve gives the same curve.

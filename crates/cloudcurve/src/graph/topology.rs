@@ -328,6 +328,10 @@ struct Group<const D: usize> {
 /// Rounds of [`super::refine`] with every branch its own curve, before the arms are paired.
 const BRANCH_PASSES: usize = 2;
 
+/// Largest number of input points a part is refined against; a larger part is refined
+/// against a subsample of about this many.
+const REFINE_POINTS: usize = 30_000;
+
 /// Rounds of [`super::refine`] of the paired curves.
 const CURVE_PASSES: usize = 2;
 
@@ -347,7 +351,8 @@ struct Refiner<'a, const D: usize> {
     pts: &'a [Point<D>],
     rp: &'a ReconstructParams,
     s: Scales,
-    /// The part's input points (those of the walk's thin points), in the working frame.
+    /// The part's input points (those of the walk's thin points, at most about
+    /// [`REFINE_POINTS`]), in the working frame.
     input: Vec<Point<D>>,
     index: NeighbourIndex<D>,
     /// The nodes' positions from the skeleton: no node moves further than
@@ -365,9 +370,12 @@ impl<'a, const D: usize> Refiner<'a, D> {
         h: Real,
         groups: &[Group<D>],
     ) -> Result<Self> {
-        let input: Vec<Point<D>> = (0..walk.len())
+        let mut input: Vec<Point<D>> = (0..walk.len())
             .map(|i| local[cloud.kept.parent(walk.parent(i))])
             .collect();
+        if input.len() > REFINE_POINTS {
+            input = working_subset(&input, REFINE_POINTS).gather(&input);
+        }
         let index = NeighbourIndex::new(&input)?;
         Ok(Refiner {
             cloud,
