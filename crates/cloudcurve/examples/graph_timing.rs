@@ -120,7 +120,16 @@ fn main() {
         let pts = band(&cs, n, r, 3);
         let t = std::time::Instant::now();
         let res = reconstruct_graph(&pts, &GraphParams::default());
-        println!("  graph {:.2}s", t.elapsed().as_secs_f64());
+        match &res {
+            Ok(g) => println!(
+                "  graph {:.2}s (thinning {:.2}s, curves {:.2}s, assignment {:.2}s)",
+                t.elapsed().as_secs_f64(),
+                g.timings.thinning,
+                g.timings.curves,
+                g.timings.assignment
+            ),
+            Err(_) => println!("  graph {:.2}s", t.elapsed().as_secs_f64()),
+        }
         if name == "tree" || name == "two" {
             let single = band(
                 &[(0..=2000)

@@ -178,6 +178,20 @@ pub struct Graph<const D: usize> {
     /// Input indices of the thin points in parts too small to be curves (set aside like
     /// outliers), ascending.
     pub noise: Vec<u32>,
+    /// Wall time of each stage.
+    pub timings: GraphTimings,
+}
+
+/// Wall time of each stage of [`reconstruct_graph`], in seconds.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct GraphTimings {
+    /// Validation, the outlier step and the MLS thinning (paper §2–§4), as for
+    /// [`crate::reconstruct::reconstruct`].
+    pub thinning: f64,
+    /// Parts, skeletons, branches, pairing, and the fits and their refinement.
+    pub curves: f64,
+    /// Assigning every thin point to a curve, and the half-thickness along every curve.
+    pub assignment: f64,
 }
 
 impl<const D: usize> Graph<D> {

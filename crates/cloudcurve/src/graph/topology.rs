@@ -4,7 +4,7 @@ use super::refine::{
     assign, hit_through, meeting_position, recentre, Chain, Item, Meeting, Scales,
 };
 use super::skeleton::Skeleton;
-use super::{CurveEnd, Graph, GraphCurve, GraphParams, Node, NodeKind};
+use super::{CurveEnd, Graph, GraphCurve, GraphParams, GraphTimings, Node, NodeKind};
 use crate::emst::{components, UnionFind};
 use crate::error::Result;
 use crate::linalg::principal_axes;
@@ -26,10 +26,12 @@ pub(super) fn run<const D: usize>(
     params: &GraphParams,
     progress: &dyn crate::progress::Progress,
 ) -> Result<Graph<D>> {
+    let started = std::time::Instant::now();
     let rp = &params.reconstruct;
     crate::reconstruct::validate(points, rp)?;
     let (centre, local) = local_frame(points)?;
     let mut cloud = thin_cloud(&local, rp, progress)?;
+    let thinning_done = std::time::Instant::now();
     progress.start("network", 1);
     let thin = &cloud.thinning.points;
     let h = cloud.params.h;
@@ -69,6 +71,7 @@ pub(super) fn run<const D: usize>(
         }
         part_count += 1;
     }
+    let curves_done = std::time::Instant::now();
     let noise = assign_points(&cloud, &sample, &sample_points, &part_of, &mut curves)?;
     half_thickness(&local, &mut curves);
     progress.finish();
@@ -82,12 +85,18 @@ pub(super) fn run<const D: usize>(
     for n in &mut nodes {
         n.position = add(&n.position, &centre);
     }
+    let timings = GraphTimings {
+        thinning: (thinning_done - started).as_secs_f64(),
+        curves: (curves_done - thinning_done).as_secs_f64(),
+        assignment: curves_done.elapsed().as_secs_f64(),
+    };
     Ok(Graph {
         cloud,
         curves,
         nodes,
         parts: part_count,
         noise,
+        timings,
     })
 }
 
@@ -1020,25 +1029,51 @@ fn assign_points<const D: usize>(
     } else {
         Some(crate::neighbours::NeighbourIndex::new(sample_points)?)
     };
+    // The nearest curve of its part to a point, with the distance to the second nearest.
+    let nearest = |p: &Point<D>, part: u32| -> (u32, Real, Real) {
+        let mut best = (u32::MAX, Real::INFINITY, Real::INFINITY);
+        for (ci, c) in curves.iter().enumerate() {
+            if c.part as u32 != part {
+                continue;
+            }
+            let d = indexes[ci].distance(p);
+            if d < best.1 {
+                best = (ci as u32, d, best.1);
+            } else if d < best.2 {
+                best.2 = d;
+            }
+        }
+        best
+    };
+    // Per sample point; a thin point `e` from its nearest sample point is within `e` of that
+    // point's distances, so it has the same nearest curve whenever the sample point's two
+    // nearest differ by more than `2e` (the same answer as asking every curve, for less).
+    let sample_best: Vec<(u32, Real, Real)> = sample_points
+        .par_iter()
+        .enumerate()
+        .map(|(k, q)| match part_of[k] {
+            u32::MAX => (u32::MAX, 0.0, 0.0),
+            part => nearest(q, part),
+        })
+        .collect();
     let choice: Vec<u32> = thin
         .par_iter()
         .enumerate()
         .map(|(j, p)| {
-            let k = match &sample_index {
-                None => j,
-                Some(ix) => ix.nearest_one(p).map_or(0, |x| x.0),
+            let (k, e2) = match &sample_index {
+                None => (j, 0.0),
+                Some(ix) => ix.nearest_one(p).unwrap_or((0, Real::INFINITY)),
             };
             let part = part_of[k];
             if part == u32::MAX {
                 return u32::MAX;
             }
-            curves
-                .iter()
-                .enumerate()
-                .filter(|(_, c)| c.part as u32 == part)
-                .map(|(ci, _)| (indexes[ci].distance(p), ci))
-                .min_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)))
-                .map_or(u32::MAX, |(_, ci)| ci as u32)
+            let (c, d1, d2) = sample_best[k];
+            if d2 - d1 > 2.0 * e2.sqrt() {
+                c
+            } else {
+                nearest(p, part).0
+            }
         })
         .collect();
     let mut lists: Vec<Vec<u32>> = vec![Vec::new(); curves.len()];

@@ -11,7 +11,7 @@
 //! diagnostics {outliers, passes, spacing, half_thickness_estimate, parts, noise_points,
 //!              noise_indices, curves [{degree, control_points, fit_tolerance, rms_error,
 //!              max_error, mean_error, tolerance_met}]},
-//! [timings_ms {total}]
+//! [timings_ms {total, thinning, curves, assignment}]
 //! ```
 //!
 //! Every index (`point_indices`, `noise_indices`, `diagnostics.outliers.rejected_indices`)
@@ -68,6 +68,9 @@ struct NodeEntry<'a> {
 #[derive(Serialize)]
 struct Timings {
     total: f64,
+    thinning: f64,
+    curves: f64,
+    assignment: f64,
 }
 
 /// The `parameters` object: the cloud-wide values used, the per-curve values asked for, then
@@ -181,7 +184,12 @@ fn document<'a, const D: usize>(
             .collect(),
         parameters: parameters_of(graph, params),
         diagnostics: diagnostics(graph),
-        timings_ms: timings_ms.map(|total| Timings { total }),
+        timings_ms: timings_ms.map(|total| Timings {
+            total,
+            thinning: graph.timings.thinning * 1e3,
+            curves: graph.timings.curves * 1e3,
+            assignment: graph.timings.assignment * 1e3,
+        }),
     }
 }
 
@@ -190,8 +198,8 @@ fn document<'a, const D: usize>(
 ///
 /// Keys appear in a fixed order and numbers print as the shortest round-tripping decimal, so
 /// the same input and seed give the same bytes. `timings_ms` (the wall time of the whole
-/// reconstruction, in milliseconds) is written only when given, since it differs between
-/// runs.
+/// run, in milliseconds, with the stages of [`crate::graph::GraphTimings`]) is written only
+/// when given, since it differs between runs.
 pub fn to_json<const D: usize>(
     graph: &Graph<D>,
     params: &GraphParams,
