@@ -85,7 +85,6 @@ fn x_crossing() {
 }
 
 #[test]
-#[ignore = "2 of 16 cases fail at seed 11: 2D 2,000 points constant (a side branch's junction found 3.3 r away, 3 r allowed), 3D 2,000 points 3×-varying with outliers (two side branches' junctions misplaced, the trunk followed over 59 %)"]
 fn tree() {
     acceptance(Network::Tree);
 }

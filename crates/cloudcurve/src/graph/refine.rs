@@ -367,6 +367,8 @@ impl<const D: usize> Chain<D> {
             point,
             along: slope(0.5 * (t0 + tn))?,
             at_node: slope(tn)?,
+            centre: c,
+            axis: d,
         })
     }
 }
@@ -380,6 +382,11 @@ pub(super) struct EndLine<const D: usize> {
     pub(super) along: Point<D>,
     /// Unit direction of the data at the node, towards it.
     pub(super) at_node: Point<D>,
+    /// The data's centroid.
+    pub(super) centre: Point<D>,
+    /// The data's principal axis, towards the node: with `centre`, the straight line that
+    /// places the node (steadier than the quadratic's tangent at the edge of its data).
+    pub(super) axis: Point<D>,
 }
 
 /// Offsets `a + b t + q t²` (vectors across the axis) of points along an axis.

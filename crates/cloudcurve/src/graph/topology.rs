@@ -465,7 +465,7 @@ impl<'a, const D: usize> Refiner<'a, D> {
                     for (end, at_start) in [(p.chain.start, true), (p.chain.end, false)] {
                         if end == Some(g) {
                             if let Some(e) = p.chain.end_line(at_start, Some(&at[g]), s) {
-                                ends.push((ci, at_start, (e.point, e.along)));
+                                ends.push((ci, at_start, (e.centre, e.axis)));
                             }
                         }
                     }
@@ -535,18 +535,9 @@ fn network_curves<const D: usize>(
 ) -> Result<PartCurves<D>> {
     let h = cloud.params.h;
     let merge = 2.0 * h;
-    // Where the cloud is thicker than usual (a 3×-varying band), so is the smeared blob at a
-    // junction or crossing: a branch between two special nodes is internal to one node when
-    // it is shorter than twice the larger MLS radius at its ends.
-    let node_radius = |u: usize| {
-        let r: Vec<Real> = skel.members[u]
-            .iter()
-            .map(|&i| cloud.thinning.radii[walk.parent(i as usize)])
-            .collect();
-        median_or(&r, h)
-    };
-    let merge_at =
-        |a: usize, z: usize| (2.0 * node_radius(a).max(node_radius(z))).clamp(merge, 1.5 * merge);
+    // Special nodes joined by a branch shorter than `merge` are one junction group. A thick
+    // crossing that the skeleton splits further apart is joined after the refinement of its
+    // branches has brought the halves together.
     let all = branches(skel);
     // Junction groups: special nodes of degree ≥ 3 joined by branches shorter than `merge`.
     let m = skel.len();
@@ -557,7 +548,7 @@ fn network_curves<const D: usize>(
         if !b.cycle
             && skel.adjacency[a].len() > 2
             && skel.adjacency[z].len() > 2
-            && path_length(skel, &b.path) < merge_at(a, z)
+            && path_length(skel, &b.path) < merge
         {
             sets.union(a as u32, z as u32);
         }
@@ -572,7 +563,7 @@ fn network_curves<const D: usize>(
         if skel.adjacency[a].len() > 2
             && skel.adjacency[z].len() > 2
             && sets.find(a as u32) == sets.find(z as u32)
-            && path_length(skel, &b.path) < merge_at(a, z)
+            && path_length(skel, &b.path) < merge
         {
             internal[bi] = true;
         }
