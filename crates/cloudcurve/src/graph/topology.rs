@@ -147,8 +147,8 @@ fn part_curves<const D: usize>(
     let thin = &cloud.thinning.points;
     let pts = walk.gather(thin);
     let rho = 0.5 * h;
-    let mut skel = Skeleton::build(&pts, rho, 1.5 * h, 8.0 * h)?;
     let spur = (params.spur_factor * cloud.thinning.half_thickness).max(2.0 * h);
+    let mut skel = Skeleton::build(&pts, rho, 1.5 * h, 8.0 * h, spur)?;
     prune_spurs(&mut skel, spur);
     let special = skel.adjacency.iter().any(|a| a.len() > 2);
     let mut rp = params.reconstruct.clone();
