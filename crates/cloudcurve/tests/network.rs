@@ -98,3 +98,46 @@ fn theta() {
 fn figure_eight() {
     acceptance(Network::FigureEight);
 }
+
+/// Number of curves and of junctions and crossings that `graph` reports for `points`.
+fn shape_of<const D: usize>(points: &[[f64; D]]) -> (usize, usize) {
+    let g = reconstruct_graph(points, &GraphParams::default()).unwrap();
+    let special = g
+        .nodes
+        .iter()
+        .filter(|n| n.kind != cloudcurve::graph::NodeKind::End)
+        .count();
+    (g.curves.len(), special)
+}
+
+/// A cloud that is one curve is one curve with no junction: every single-curve family, 1,000
+/// points, both thickness profiles, with 2 % outliers (stray points next to a free end are the
+/// likeliest to be joined to the band by mistake).
+#[test]
+fn single_curves_stay_single() {
+    use cloudcurve::generate::{curve2, tube3, Shape2, Shape3};
+    let mut wrong = Vec::new();
+    for thickness in [Thickness::Constant, Thickness::Varying { ratio: 3.0 }] {
+        let p = GenerateParams::new()
+            .with_points(1000)
+            .with_seed(SEED)
+            .with_thickness(thickness);
+        for shape in Shape2::ALL {
+            let mut s = curve2(shape, &p).unwrap();
+            s.add_outliers(OUTLIERS, SEED).unwrap();
+            let got = shape_of(&s.points);
+            if got != (1, 0) {
+                wrong.push(format!("{shape:?} {thickness:?}: {got:?}"));
+            }
+        }
+        for shape in Shape3::ALL {
+            let mut s = tube3(shape, &p).unwrap();
+            s.add_outliers(OUTLIERS, SEED).unwrap();
+            let got = shape_of(&s.points);
+            if got != (1, 0) {
+                wrong.push(format!("{shape:?} {thickness:?}: {got:?}"));
+            }
+        }
+    }
+    assert!(wrong.is_empty(), "(curves, junctions) ≠ (1, 0): {wrong:?}");
+}

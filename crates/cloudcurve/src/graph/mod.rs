@@ -9,7 +9,8 @@
 //!    fewer than [`GraphParams::min_part`] thin points are noise and join the outliers.
 //! 2. **Skeleton** (`skeleton`): the thin points are clustered into nodes about `h/2`
 //!    apart; the nodes are joined by their EMST, and the loops of the cloud (a circle, a
-//!    figure eight) are closed by the shortest non-tree links whose tree path is long.
+//!    figure eight) are closed by the shortest non-tree links whose tree path is long; a free
+//!    end joins the node ahead of it across a gap that the band fills.
 //! 3. **Branches** (`topology`): nodes of degree ≠ 2 split the skeleton into branches;
 //!    spurs shorter than about the local thickness are pruned, and special nodes closer than
 //!    a thickness merge into one junction (a crossing of two curves is one node of degree 4).
