@@ -9,7 +9,10 @@
 //!   `S(u, v) = C(u) + F(u) r(u) U(v)`, with a rotation-minimising frame `F` in place of the
 //!   paper's Frenet frame (the volume element does not depend on the frame);
 //! * **pipe surfaces** ([`pipe_surface`], paper §6, Fig. 17): points uniform by area *on* a
-//!   constant-radius pipe, perturbed along the normal, with unit normals.
+//!   constant-radius pipe, perturbed along the normal, with unit normals;
+//! * **outlines with sharp corners** ([`outline::outline2`]): polygons, a star, an L, a
+//!   zig-zag, a D and a rounded rectangle, in a uniform band or with Gaussian noise, with their
+//!   corners.
 //!
 //! Every generator returns a [`Synthetic`]: the points in a seeded shuffled order, the true
 //! centre as a dense arc-length-even polyline, the closed flag and the thickness figures the
@@ -41,6 +44,7 @@
 //! `spiral3`, and at least 1 for `arc`.
 
 pub mod network;
+pub mod outline;
 mod shapes;
 mod spine;
 #[cfg(test)]
