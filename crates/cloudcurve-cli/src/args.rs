@@ -338,6 +338,9 @@ pub struct GenerateArgs {
     /// `pipe` only: flip each normal with probability ½ (unoriented normals).
     #[arg(long, help_heading = "Pipe surface")]
     pub random_normal_signs: bool,
+    /// Print nothing on success.
+    #[arg(short, long)]
+    pub quiet: bool,
 }
 
 /// Flags of `cloudcurve pipe`.

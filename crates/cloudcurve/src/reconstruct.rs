@@ -498,6 +498,15 @@ pub fn validate<const D: usize>(points: &[Point<D>], params: &ReconstructParams)
             got: points.len(),
         });
     }
+    // An adaptive neighbourhood must hold `min_neighbours` points before its correlation is
+    // judged: a smaller cloud can never look elongated, whatever its shape.
+    if params.thin.adaptive && points.len() < params.thin.min_neighbours {
+        return Err(Error::TooFewPoints {
+            stage: "an adaptive MLS neighbourhood (--min-neighbours)",
+            needed: params.thin.min_neighbours,
+            got: points.len(),
+        });
+    }
     Ok(())
 }
 

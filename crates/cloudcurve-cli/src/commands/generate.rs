@@ -94,6 +94,9 @@ fn write<const D: usize>(a: &GenerateArgs, s: &Synthetic<D>) -> Result<()> {
     );
     let cloud = encode_points(&a.output, &s.points, &comment)?;
     write_with_truth(a, cloud, &s.centre, &comment)?;
+    if a.quiet {
+        return Ok(());
+    }
     eprintln!(
         "cloudcurve: wrote {} points of {} ({}, mean half-thickness {:.4}) to {}",
         s.points.len(),
@@ -143,6 +146,9 @@ fn write_pipe(a: &GenerateArgs, s: &Synthetic<3>) -> Result<()> {
     );
     let cloud = encode_oriented(&a.output, s, &comment)?;
     write_with_truth(a, cloud, &s.centre, &comment)?;
+    if a.quiet {
+        return Ok(());
+    }
     eprintln!(
         "cloudcurve: wrote {} points with normals of {} ({}, radius {:.4}) to {}",
         s.points.len(),

@@ -121,10 +121,6 @@ fn finish<const D: usize>(
         let plural =
             |n: usize, one: &str, many: &str| format!("{n} {}", if n == 1 { one } else { many });
         let closed = graph.curves.iter().filter(|c| c.curve.closed).count();
-        let files: Vec<String> = outputs
-            .iter()
-            .map(|(p, _)| p.display().to_string())
-            .collect();
         eprintln!(
             "cloudcurve: {} points ({}D){}{} → {}{} in {}, {}, {}, {} → {}",
             graph.cloud.input_points,
@@ -151,7 +147,7 @@ fn finish<const D: usize>(
             plural(count(NodeKind::Junction), "junction", "junctions"),
             plural(count(NodeKind::Crossing), "crossing", "crossings"),
             plural(count(NodeKind::End), "end", "ends"),
-            files.join(", ")
+            super::written(&outputs)
         );
     }
     Ok(())

@@ -17,6 +17,15 @@ pub fn write_files(outputs: &[(PathBuf, Vec<u8>)]) -> Result<()> {
     Ok(cloudcurve::io::write_files_atomic(outputs)?)
 }
 
+/// The paths of `outputs`, comma-separated, for the summary line.
+pub fn written(outputs: &[(PathBuf, Vec<u8>)]) -> String {
+    outputs
+        .iter()
+        .map(|(p, _)| p.display().to_string())
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
 /// A library error about the points of `source_name`, prefixed with the file name so the
 /// message says which input it is about; parameter errors name the parameter instead and
 /// are left as they are.

@@ -82,7 +82,7 @@ pub fn run(a: &PipeArgs) -> Result<()> {
             } else {
                 String::new()
             },
-            a.output.display()
+            super::written(&outputs)
         );
     }
     Ok(())

@@ -90,7 +90,7 @@ fn finish<const D: usize>(
     if !a.quiet {
         let last = rec.cloud.thinning.passes.last();
         eprintln!(
-            "cloudcurve: {} points ({}D){} → {} passes (last moved {}) → {} ordered points → {} {} B-spline, {} control points, max fit error {:.4} (tolerance {:.4}) → {}",
+            "cloudcurve: {} points ({}D){} → {} passes (last moved {}) → {} ordered points → {} {} B-spline, {} control points, fit error RMS {:.4} (tolerance {:.4}), max {:.4} → {}",
             rec.cloud.input_points,
             D,
             outlier_note(rec.cloud.outliers.rejected.len(), rec.cloud.input_points),
@@ -100,9 +100,10 @@ fn finish<const D: usize>(
             if rec.curve.closed { "closed" } else { "open" },
             ordinal_degree(rec.curve.params.degree),
             rec.curve.params.control_points,
-            rec.curve.fit.max_error,
+            rec.curve.fit.rms_error,
             rec.curve.params.fit_tolerance,
-            a.output.display()
+            rec.curve.fit.max_error,
+            super::written(&outputs)
         );
     }
     Ok(())

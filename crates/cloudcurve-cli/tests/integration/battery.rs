@@ -138,16 +138,15 @@ fn two_points() {
     );
 }
 
-/// Three points pass the count check but cannot show an elongated neighbourhood (the
-/// thinning needs at least 12 neighbours), so the pipeline refuses them as not curve-like
-/// rather than fabricate a curve.
+/// Three points cannot show an elongated neighbourhood (one needs at least 12 points): the
+/// refusal says so, rather than calling them noise.
 #[test]
 fn three_points() {
     refused_input(
         "three",
         "three.xyz",
         "0 0\n1 1\n2 0\n",
-        &["not curve-like", "no elongated neighbourhood"],
+        &["three.xyz: an adaptive MLS neighbourhood (--min-neighbours) needs at least 12 points, got 3"],
     );
 }
 
@@ -381,7 +380,14 @@ fn directory_as_input() {
     refused(
         &d,
         &["reconstruct", "scan.xyz", "-o", "out.json"],
-        &["scan.xyz: cannot open: it is a directory"],
+        &["scan.xyz: is a directory, not a point file"],
+    );
+    // Without an extension too: the directory is named as such, not as a missing extension.
+    std::fs::create_dir(d.path("scans")).unwrap();
+    refused(
+        &d,
+        &["reconstruct", "scans", "-o", "out.json"],
+        &["scans: is a directory, not a point file"],
     );
 }
 

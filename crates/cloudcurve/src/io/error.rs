@@ -86,6 +86,9 @@ pub enum ReadErrorKind {
         /// The extension as written, without the dot.
         extension: String,
     },
+    /// The path is a directory.
+    #[error("is a directory, not a point file")]
+    IsDirectory,
     /// The path has no extension, so the format is unknown.
     #[error("no file extension to tell the format: expected one of {}", Known)]
     NoExtension,

@@ -126,10 +126,13 @@ pub enum Format {
 /// instead, with [`sniff_format`].
 ///
 /// # Errors
-/// [`ReadErrorKind::UnknownExtension`] naming the extension, or
-/// [`ReadErrorKind::NoExtension`]; both list the known extensions.
+/// [`ReadErrorKind::IsDirectory`] for a directory, [`ReadErrorKind::UnknownExtension`]
+/// naming the extension, or [`ReadErrorKind::NoExtension`]; both list the known extensions.
 pub fn format_for_path(path: &Path) -> Result<Format, ReadError> {
     let name = path.display().to_string();
+    if path.is_dir() {
+        return Err(ReadError::new(&name, ReadErrorKind::IsDirectory));
+    }
     let Some(extension) = path.extension() else {
         return Err(ReadError::new(&name, ReadErrorKind::NoExtension));
     };
