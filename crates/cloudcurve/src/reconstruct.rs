@@ -306,6 +306,16 @@ fn check_elongated<const D: usize>(thinning: &Thinning<D>, n: usize) -> Result<(
         return Ok(());
     };
     let share = first.capped as Real / n as Real;
+    // An adaptive neighbourhood must hold `min_neighbours` points before its correlation is
+    // judged: a smaller cloud can never look elongated, whatever its shape, and is no sign
+    // of noise.
+    if thinning.params.adaptive && share > MAX_CAPPED_SHARE && n < thinning.params.min_neighbours {
+        return Err(Error::TooFewPoints {
+            stage: "an adaptive MLS neighbourhood (--min-neighbours)",
+            needed: thinning.params.min_neighbours,
+            got: n,
+        });
+    }
     if thinning.params.adaptive && share > MAX_CAPPED_SHARE {
         return Err(NotCurveLike::NotElongated {
             share,
@@ -378,8 +388,8 @@ fn translate<const D: usize>(points: &mut [Point<D>], by: &Point<D>) {
 /// Reconstructs a curve from an unorganized cloud.
 ///
 /// # Algorithm
-/// The cloud is first translated to its bounding-box centre (so coordinates near 10¹² lose no
-/// precision), cleared of scattered outliers by a density test ([`crate::outliers`]; not in
+/// The cloud is first translated to its coordinate-wise median (so coordinates near 10¹² lose
+/// no precision, and one stray point far away does not decide the frame), cleared of scattered outliers by a density test ([`crate::outliers`]; not in
 /// the paper, on by default), then thinned by iterated MLS ([`crate::mls::thin`], §2–§4), ordered
 /// ([`crate::ordering::order`], §5) and fitted with a least-squares B-spline
 /// ([`crate::bspline::fit`], §5 and Piegl & Tiller §9.4.1); the results are translated back.
@@ -498,19 +508,16 @@ pub fn validate<const D: usize>(points: &[Point<D>], params: &ReconstructParams)
             got: points.len(),
         });
     }
-    // An adaptive neighbourhood must hold `min_neighbours` points before its correlation is
-    // judged: a smaller cloud can never look elongated, whatever its shape.
-    if params.thin.adaptive && points.len() < params.thin.min_neighbours {
-        return Err(Error::TooFewPoints {
-            stage: "an adaptive MLS neighbourhood (--min-neighbours)",
-            needed: params.thin.min_neighbours,
-            got: points.len(),
-        });
-    }
     Ok(())
 }
 
-/// The cloud translated to its bounding-box centre, and that centre (added back at the end).
+/// The cloud translated to its coordinate-wise median, and that centre (added back at the
+/// end).
+///
+/// The median, not the bounding box's centre: one stray point far away would otherwise decide
+/// the frame, and with it the precision of every coordinate (a point at 10¹⁵ leaves the cloud
+/// itself on a grid of 1/8). The median of each coordinate is that of the points the curve
+/// runs through, whatever a few strays do. Not in the paper.
 pub(crate) fn local_frame<const D: usize>(
     points: &[Point<D>],
 ) -> Result<(Point<D>, Vec<Point<D>>)> {
@@ -524,7 +531,12 @@ pub(crate) fn local_frame<const D: usize>(
             points: points.len(),
         });
     }
-    let centre = bbox.centre();
+    let centre: Point<D> = std::array::from_fn(|k| {
+        let mut c: Vec<Real> = points.iter().map(|p| p[k]).collect();
+        let mid = c.len() / 2;
+        let (_, m, _) = c.select_nth_unstable_by(mid, |a, b| a.total_cmp(b));
+        *m
+    });
     let neg: Point<D> = std::array::from_fn(|k| -centre[k]);
     let mut local = points.to_vec();
     translate(&mut local, &neg);

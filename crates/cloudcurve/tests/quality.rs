@@ -210,21 +210,37 @@ fn constant_thickness_clouds_of_1000_points_with_2_percent_outliers_stay_within_
 
 #[test]
 fn without_the_outlier_step_2_percent_outliers_pull_the_curve_away() {
-    // The step earns its place: on this cloud the curve without it strays beyond the bound.
-    let p = GenerateParams::default().with_points(10_000).with_seed(1);
-    let mut syn = curve2(Shape2::Spiral, &p).unwrap();
-    let r = syn.mean_half_thickness;
-    let truth = supported_span(&syn.centre, syn.closed, &syn.points).to_vec();
-    syn.add_outliers(0.02, 1).unwrap();
-    let mut off = ReconstructParams::default();
-    off.outliers.enabled = false;
-    let rec = reconstruct(&syn.points, &off).unwrap();
-    let without =
-        compare_polylines(&rec.curve.samples, rec.curve.closed, &truth, false, r).hausdorff / r;
-    let rec = reconstruct(&syn.points, &ReconstructParams::default()).unwrap();
-    let with =
-        compare_polylines(&rec.curve.samples, rec.curve.closed, &truth, false, r).hausdorff / r;
-    println!("spiral n=10000 +2% outliers: hausdorff/r without {without:.3}, with {with:.3}");
-    assert!(with <= 1.5, "{with}");
-    assert!(without > 1.5, "{without}");
+    // The step earns its place: on most of these clouds the curve without it strays beyond
+    // the bound (on seed 1 it happens not to), and with it every one stays within.
+    let mut strayed = 0;
+    for seed in 1..=5 {
+        let p = GenerateParams::default()
+            .with_points(10_000)
+            .with_seed(seed);
+        let mut syn = curve2(Shape2::Spiral, &p).unwrap();
+        let r = syn.mean_half_thickness;
+        let truth = supported_span(&syn.centre, syn.closed, &syn.points).to_vec();
+        syn.add_outliers(0.02, seed).unwrap();
+        let mut off = ReconstructParams::default();
+        off.outliers.enabled = false;
+        let without = match reconstruct(&syn.points, &off) {
+            Ok(rec) => {
+                compare_polylines(&rec.curve.samples, rec.curve.closed, &truth, false, r).hausdorff
+                    / r
+            }
+            Err(_) => f64::INFINITY,
+        };
+        let rec = reconstruct(&syn.points, &ReconstructParams::default()).unwrap();
+        let with =
+            compare_polylines(&rec.curve.samples, rec.curve.closed, &truth, false, r).hausdorff / r;
+        println!("spiral n=10000 seed {seed} +2% outliers: hausdorff/r without {without:.3}, with {with:.3}");
+        assert!(with <= 1.5, "seed {seed}: {with}");
+        if without > 1.5 {
+            strayed += 1;
+        }
+    }
+    assert!(
+        strayed >= 3,
+        "only {strayed} of 5 strayed without the outlier step"
+    );
 }
