@@ -78,35 +78,34 @@ fn explain<const D: usize>(mut syn: NetworkSynthetic<D>, outliers: f64, seed: u6
             .map(|i| i.distance(q))
             .fold(Real::INFINITY, Real::min)
     };
-    let mut worst = (0.0, [0.0; D], 0);
-    for (ci, c) in graph.curves.iter().enumerate() {
-        for q in &c.curve.samples {
-            let d = nearest(&truth_ix, q);
-            if d > worst.0 {
-                worst = (d, *q, ci);
+    // The vertex of `lines` farthest from the polylines `ix`: (distance, vertex, line).
+    let farthest = |lines: Vec<&[Point<D>]>, ix: &[PolylineIndex<D>]| {
+        let mut worst = (0.0, [0.0; D], 0);
+        for (li, l) in lines.iter().enumerate() {
+            for q in l.iter() {
+                let d = nearest(ix, q);
+                if d > worst.0 {
+                    worst = (d, *q, li);
+                }
             }
         }
-    }
+        worst
+    };
+    let fits: Vec<&[Point<D>]> = graph.curves.iter().map(|c| &c.curve.samples[..]).collect();
+    let w = farthest(fits, &truth_ix);
     println!(
         "fit → truth {:.2} r at {:?} on curve {}",
-        worst.0 / r,
-        fmt(&worst.1),
-        worst.2
+        w.0 / r,
+        fmt(&w.1),
+        w.2
     );
-    let mut worst = (0.0, [0.0; D], 0);
-    for (ti, c) in truth.curves.iter().enumerate() {
-        for q in &c.polyline {
-            let d = nearest(&fit_ix, q);
-            if d > worst.0 {
-                worst = (d, *q, ti);
-            }
-        }
-    }
+    let truths: Vec<&[Point<D>]> = truth.curves.iter().map(|c| &c.polyline[..]).collect();
+    let w = farthest(truths, &fit_ix);
     println!(
         "truth → fit {:.2} r at {:?} on truth {}",
-        worst.0 / r,
-        fmt(&worst.1),
-        worst.2
+        w.0 / r,
+        fmt(&w.1),
+        w.2
     );
     let svg = graph.figure_svg(&syn.points, &syn.name);
     std::fs::create_dir_all("target").unwrap();

@@ -19,6 +19,7 @@
 //!
 //! Not in the paper, which has one curve per cloud.
 
+use super::topology::mean_of;
 use crate::linalg::principal_axes;
 use crate::metrics::PolylineIndex;
 use crate::neighbours::NeighbourIndex;
@@ -351,7 +352,7 @@ impl<const D: usize> Chain<D> {
         if chosen.len() < 2 {
             return None;
         }
-        let c = mean(&chosen);
+        let c = mean_of(chosen.iter().copied());
         let axes = principal_axes(chosen.iter().copied(), &c);
         let mut d = normalize(&axes.vectors[0])?;
         // Towards the node: from the far chosen point to the near one.
@@ -447,16 +448,6 @@ impl<const D: usize> Quadratic<D> {
     fn tangent(&self, d: &Point<D>, t: Real) -> Point<D> {
         add_scaled(&add_scaled(d, &self.b, 1.0), &self.q, 2.0 * t)
     }
-}
-
-fn mean<const D: usize>(points: &[Point<D>]) -> Point<D> {
-    let mut c = [0.0; D];
-    for p in points {
-        for k in 0..D {
-            c[k] += p[k] / points.len() as Real;
-        }
-    }
-    c
 }
 
 /// Pushes the points strictly between `a` and `b` on their segment, about `spacing` apart.
@@ -660,7 +651,7 @@ pub(super) fn meeting_position<const D: usize>(
                     .map(|x| x.1)
             })
             .collect();
-        (!hits.is_empty()).then(|| mean(&hits))
+        (!hits.is_empty()).then(|| mean_of(hits.iter().copied()))
     } else if meeting.ending.len() >= 2 {
         super::topology::meeting_point(&meeting.ending)
     } else if meeting.through.len() >= 2 {

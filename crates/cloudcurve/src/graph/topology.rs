@@ -1146,7 +1146,8 @@ fn pair_arms<const D: usize>(dirs: &[Point<D>], max_turn: Real) -> Vec<(usize, u
     pairs
 }
 
-fn mean_of<const D: usize>(points: impl Iterator<Item = Point<D>>) -> Point<D> {
+/// The mean of `points` (the origin when there are none).
+pub(super) fn mean_of<const D: usize>(points: impl Iterator<Item = Point<D>>) -> Point<D> {
     let mut c = [0.0; D];
     let mut n: Real = 0.0;
     for p in points {
