@@ -150,6 +150,19 @@ pub struct ReconstructArgs {
     /// Force an open curve.
     #[arg(long, help_heading = "Ordering and fit")]
     pub open: bool,
+    /// Fit one smooth curve: do not look for sharp corners (by default a corner, where the
+    /// curve turns by at least --corner-angle within about a thickness, is kept sharp and
+    /// listed in the JSON's "corners").
+    #[arg(long, help_heading = "Corners")]
+    pub no_corners: bool,
+    /// Smallest turning angle of a sharp corner, in degrees (0 = straight on, 180 = back).
+    #[arg(
+        long,
+        value_name = "DEGREES",
+        conflicts_with = "no_corners",
+        help_heading = "Corners"
+    )]
+    pub corner_angle: Option<f64>,
 
     /// Add per-stage wall times to the JSON (makes the output differ between runs).
     #[arg(long)]

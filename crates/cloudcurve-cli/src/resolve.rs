@@ -23,6 +23,12 @@ pub fn reconstruct_params(a: &ReconstructArgs) -> Result<ReconstructParams> {
     if let Some(x) = a.component {
         p.component = Some(x);
     }
+    if a.no_corners {
+        p.corners.enabled = false;
+    }
+    if let Some(x) = a.corner_angle {
+        p.corners.min_angle_deg = x;
+    }
     Ok(p)
 }
 
@@ -146,7 +152,15 @@ pub fn read_options(max_points: Option<usize>) -> ReadOptions {
 /// The library's value of every `reconstruct` flag that has one, by clap id (the field of
 /// [`ReconstructArgs`]), as the help shows it.
 pub fn reconstruct_defaults() -> Vec<(&'static str, String)> {
-    pipeline_defaults()
+    let mut out = pipeline_defaults();
+    out.push((
+        "corner_angle",
+        ReconstructParams::default()
+            .corners
+            .min_angle_deg
+            .to_string(),
+    ));
+    out
 }
 
 /// The library's value of every `graph` flag that has one, by clap id (the field of

@@ -3,6 +3,7 @@
 use crate::convert::{cloud, index_array, json_to_py, points_array, reals_array, Cloud};
 use crate::curve::Curve;
 use crate::errors::{invalid, library_error};
+use cloudcurve::corners::CornerParams;
 use cloudcurve::io::result_json;
 use cloudcurve::mls::ThinParams;
 use cloudcurve::outliers::OutlierParams;
@@ -212,6 +213,15 @@ impl PyReconstruction {
         with_rec!(&self.rec, r => points_array(py, &r.curve.ordering.fit_points))
     }
 
+    /// The sharp corners the curve keeps, in curve order, as a ``list`` of ``dict``: the
+    /// result's ``"corners"`` (``position``, ``angle_deg`` = turning angle in degrees,
+    /// ``parameter`` = the curve parameter there, a knot of multiplicity ``degree``). Empty
+    /// for a smooth curve.
+    #[getter]
+    fn corners<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        with_rec!(&self.rec, r => json_to_py(py, &serde_json::Value::Array(result_json::corners_json(&r.curve.corners))))
+    }
+
     /// Every parameter value used, automatic ones included, as a ``dict`` (the result's
     /// ``"parameters"``): ``h0``, ``eps_h``, ``rho0``, ``h_max``, ``adaptive``,
     /// ``neighbourhood``, ``weight``, ``tolerance``, ``max_passes``, ``min_neighbours``,
@@ -413,6 +423,12 @@ fn run<const D: usize>(
 /// outlier_local_factor : float
 ///     A point whose k-th neighbour distance exceeds this multiple of its neighbours' median
 ///     is an outlier too.
+/// corners : bool
+///     Keep sharp corners (not in the paper): where the curve turns by at least
+///     ``corner_angle`` within about a thickness, it is fitted in pieces that meet there, and
+///     ``Reconstruction.corners`` lists them. ``False`` fits one smooth curve.
+/// corner_angle : float
+///     Smallest turning angle of a corner, in degrees, in (0, 180).
 ///
 /// Returns
 /// -------
@@ -439,13 +455,14 @@ fn run<const D: usize>(
         passes = 2, min_neighbours = 12, max_neighbours = 3000, work_points = 10000, h = None,
         degree = 2, control_points = None, fit_tolerance = None, closed = None, samples = 1000,
         seed = 0, component = None, keep_outliers = false, outlier_k = 8, outlier_factor = 4.0,
-        outlier_local_factor = 4.0
+        outlier_local_factor = 4.0, corners = true, corner_angle = 30.0
     ),
     text_signature = "(points, *, h0=None, eps_h=None, rho0=0.7, h_max=None, fixed_h=False, \
         neighbourhood='emst', weight='cubic', tolerance=None, passes=2, min_neighbours=12, \
         max_neighbours=3000, work_points=10000, h=None, degree=2, control_points=None, \
         fit_tolerance=None, closed=None, samples=1000, seed=0, component=None, \
-        keep_outliers=False, outlier_k=8, outlier_factor=4.0, outlier_local_factor=4.0)"
+        keep_outliers=False, outlier_k=8, outlier_factor=4.0, outlier_local_factor=4.0, \
+        corners=True, corner_angle=30.0)"
 )]
 pub fn reconstruct(
     py: Python<'_>,
@@ -474,8 +491,10 @@ pub fn reconstruct(
     outlier_k: usize,
     outlier_factor: f64,
     outlier_local_factor: f64,
+    corners: bool,
+    corner_angle: f64,
 ) -> PyResult<PyReconstruction> {
-    let params = params_from_keywords(
+    let mut params = params_from_keywords(
         h0,
         eps_h,
         rho0,
@@ -503,6 +522,13 @@ pub fn reconstruct(
             .with_local_factor(outlier_local_factor),
     )
     .map_err(|e| library_error(py, e))?;
+    params.corners = CornerParams::default()
+        .with_enabled(corners)
+        .with_min_angle_deg(corner_angle);
+    params
+        .corners
+        .validate()
+        .map_err(|e| library_error(py, e))?;
     let rec = match cloud(points, "points")? {
         Cloud::D2(pts) => AnyRec::D2(Box::new(run(py, pts, &params)?)),
         Cloud::D3(pts) => AnyRec::D3(Box::new(run(py, pts, &params)?)),
@@ -541,6 +567,8 @@ pub fn _reconstruct_defaults<'py>(py: Python<'py>) -> PyResult<Bound<'py, PyAny>
         "outlier_k": p.outliers.k,
         "outlier_factor": p.outliers.factor,
         "outlier_local_factor": p.outliers.local_factor,
+        "corners": p.corners.enabled,
+        "corner_angle": p.corners.min_angle_deg,
     });
     json_to_py(py, &v)
 }

@@ -30,8 +30,8 @@ fn main() {
         .ok()
         .and_then(|s| s.parse().ok())
         .unwrap_or(7);
-    println!("| outline | n | noise | closed true/got | Hausdorff / w | coverage (w) | worst corner distance / w | corners |");
-    println!("|---|---|---|---|---|---|---|---|");
+    println!("| outline | n | noise | closed true/got | Hausdorff / w | coverage (w) | worst corner distance / w | corners found / true | invented | worst angle error (°) |");
+    println!("|---|---|---|---|---|---|---|---|---|---|");
     for outline in Outline::ALL {
         for &n in &sizes {
             let length = outline2(outline, &OutlineParams::default()).unwrap().length;
@@ -70,7 +70,7 @@ fn main() {
                 let head = format!("| {outline} | {n} | {label} |");
                 match reconstruct(&s.synthetic.points, &ReconstructParams::default()) {
                     Err(e) => println!(
-                        "{head} refused: {} | | | | |",
+                        "{head} refused: {} | | | | | | |",
                         e.to_string().replace('|', "/")
                     ),
                     Ok(rec) => {
@@ -88,18 +88,65 @@ fn main() {
                             .iter()
                             .map(|k| ix.distance(&k.position))
                             .fold(0.0, f64::max);
+                        let m = match_corners(&s.corners, &curve.corners, w);
                         println!(
-                            "{head} {}/{} | {:.2} | {:.4} | {:.2} | {} |",
+                            "{head} {}/{} | {:.2} | {:.4} | {:.2} | {}/{} | {} | {:.1} |",
                             s.synthetic.closed,
                             curve.closed,
                             c.hausdorff / w,
                             c.coverage,
                             worst / w,
-                            s.corners.len()
+                            m.found,
+                            s.corners.len(),
+                            m.invented,
+                            m.worst_angle
                         );
                     }
                 }
             }
         }
+    }
+}
+
+/// How the corners a curve reports match the true ones.
+pub struct CornerMatch {
+    /// True corners with a reported corner within 2 w and an angle within 15°.
+    pub found: usize,
+    /// Reported corners with no true corner within 2 w.
+    pub invented: usize,
+    /// Largest angle error over the true corners with a reported corner within 2 w.
+    pub worst_angle: f64,
+}
+
+/// Matches reported corners to the true ones (within `2 w`).
+pub fn match_corners(
+    truth: &[cloudcurve::generate::outline::TrueCorner],
+    got: &[cloudcurve::corners::Corner<2>],
+    w: f64,
+) -> CornerMatch {
+    let d = |a: &[f64; 2], b: &[f64; 2]| ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt();
+    let mut found = 0;
+    let mut worst_angle: f64 = 0.0;
+    for t in truth {
+        if let Some(g) = got
+            .iter()
+            .filter(|g| d(&g.position, &t.position) <= 2.0 * w)
+            .min_by(|a, b| d(&a.position, &t.position).total_cmp(&d(&b.position, &t.position)))
+        {
+            let err = (g.angle_deg - t.angle_deg).abs();
+            worst_angle = worst_angle.max(err);
+            if err <= 15.0 {
+                found += 1;
+            }
+        }
+    }
+    let invented = got
+        .iter()
+        .filter(|g| !truth.iter().any(|t| d(&g.position, &t.position) <= 2.0 * w))
+        .count();
+    CornerMatch {
+        found,
+        invented,
+        worst_angle,
     }
 }

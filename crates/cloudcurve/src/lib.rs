@@ -88,6 +88,7 @@
 #![deny(rustdoc::broken_intra_doc_links)]
 
 pub mod bspline;
+pub mod corners;
 pub mod emst;
 pub mod error;
 pub mod generate;

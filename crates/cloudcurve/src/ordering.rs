@@ -80,6 +80,16 @@ const FREE: u32 = u32::MAX;
 const BINS: usize = 4;
 /// Cosine of the half-angle of the cone searched when bridging a gap (35°).
 const BRIDGE_COS: Real = 0.819_152_044;
+/// How far from where the walk stopped a corner turn looks for the next edge, in `h`.
+const CORNER_REACH: Real = 3.0;
+/// A corner turn continues within this many `h` of thin points consumed by the last
+/// [`CORNER_STEPS`] steps: the MLS step draws the points of a sharp tip onto its bisector, and
+/// leaves a gap of a few `h` along the next edge.
+const CORNER_LINK: Real = 2.5;
+/// A corner turn continues from thin points consumed by the last this many steps.
+const CORNER_STEPS: u32 = 3;
+/// A corner turn followed by no more than this many steps is undone.
+const CORNER_MIN_STEPS: usize = 2;
 
 struct Walker<'a, const D: usize> {
     pts: &'a [Point<D>],
@@ -222,6 +232,58 @@ impl<const D: usize> Walker<'_, D> {
             .or(first)
     }
 
+    /// Where a walk that found nothing ahead turns a sharp corner: the free point within
+    /// [`CORNER_REACH`]` h`
+    /// of `c` nearest to it that is not a straggler and lies within [`CORNER_LINK`]` h` of a point one of
+    /// the last [`CORNER_STEPS`] steps consumed (`step` is this one, whose ball is consumed), so the turn follows the thin cloud round the corner
+    /// and never jumps a gap to another part of it. `None` at a real end, where every thin
+    /// point round `c` is consumed. `reserved`: the start of the first walk, whose ball the
+    /// second walk leaves from and no turn enters.
+    ///
+    /// A step consumes its whole ball, so where the curve turns by more than the turn cone
+    /// (a star's points turn by 140°), the first stretch of the next edge is consumed with it
+    /// and what is left of that edge starts about `h` from `c`, in a direction the cone
+    /// excludes. Not in the paper, whose curves are smooth.
+    fn corner_turn(
+        &mut self,
+        c: &Point<D>,
+        step: u32,
+        reference: usize,
+        reserved: Option<usize>,
+    ) -> Option<(Real, usize)> {
+        let reserved = reserved.map(|s| self.pts[s]);
+        let keep = std::mem::take(&mut self.ball);
+        self.gather_radius(c, CORNER_REACH * self.h);
+        let mut cands: Vec<(Real, usize)> = self
+            .ball
+            .iter()
+            .filter(|&&j| self.consumed[j] == FREE)
+            .map(|&j| (dist(&self.pts[j], c), j))
+            .filter(|&(d, j)| d > 0.0 && reserved.is_none_or(|s| dist(&self.pts[j], &s) > self.h))
+            .collect();
+        self.ball = keep;
+        cands.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        // The next edge holds about as many free points round its first point as a step's
+        // half ball: a few free points left beside a fuzzy open end are not an edge.
+        let enough = (reference / 3).max(3);
+        cands.into_iter().find(|&(_, j)| {
+            if self.straggler(reference, j) {
+                return false;
+            }
+            let (mut linked, mut free) = (false, 0usize);
+            let link = CORNER_LINK * self.h;
+            self.index.for_each_within(&self.pts[j], link, |k, d2| {
+                let by = self.consumed[k];
+                if by == FREE {
+                    free += usize::from(d2 <= self.h * self.h);
+                } else {
+                    linked |= by + CORNER_STEPS > step;
+                }
+            });
+            linked && free >= enough
+        })
+    }
+
     /// The point of the ball around `s` nearest to the ball's centroid, or when that is a
     /// straggler the nearest point that is not: moves a start that fell on a straggler onto the
     /// body of the thin cloud.
@@ -327,6 +389,8 @@ impl<const D: usize> Walker<'_, D> {
         let mut cur = start;
         let mut dir = heading;
         let mut first_step = first;
+        // Where the last corner turn left the walk: its point count and step count.
+        let mut turned: Option<(usize, usize)> = None;
         loop {
             let c = self.pts[cur];
             self.gather(&c);
@@ -376,6 +440,15 @@ impl<const D: usize> Walker<'_, D> {
                 walk.centroids
                     .push(add(&c, &scale(sum, 1.0 / *count as Real)));
             }
+            // The first walk turns only once it has left its start, and never into the ball
+            // round the start, which the second walk leaves from.
+            if best.is_none() && !first_step && !(first && walk.points.len() <= CORNER_MIN_STEPS) {
+                let reserved = first.then_some(start);
+                best = self.corner_turn(&c, *step_id, reference, reserved);
+                if best.is_some() {
+                    turned = Some((walk.points.len(), steps.len()));
+                }
+            }
             first_step = false;
             let Some((_, next)) = best else {
                 break;
@@ -385,6 +458,18 @@ impl<const D: usize> Walker<'_, D> {
             walk.points.push(next);
             path.push(next);
             cur = next;
+        }
+        // A corner turn must lead onto an edge: one the walk leaves again within
+        // [`CORNER_MIN_STEPS`] steps is undone (its points stay consumed).
+        if let Some((points, step_count)) = turned {
+            if walk.points.len() <= points + CORNER_MIN_STEPS {
+                if let Some(&(from, _)) = steps.get(step_count) {
+                    walk.centroids.truncate(from);
+                }
+                steps.truncate(step_count);
+                walk.points.truncate(points);
+                path.truncate(points + 1);
+            }
         }
         // Never end on a straggler: undo trailing steps onto them (their points stay consumed,
         // so no other walk takes them up).
@@ -603,11 +688,23 @@ fn attempt<const D: usize>(w: &mut Walker<'_, D>, start: usize) -> Ordering<D> {
     } else {
         Some(w.walk(start, scale(&heading, -1.0), &mut step_id, false))
     };
+    // A start on a sharp corner (a star's point) can stop the first walk at once: the second
+    // then goes round and comes back to the start.
+    let closed = closed
+        || (forward.points.len() < 4
+            && backward.as_ref().is_some_and(|b| {
+                b.points.len() >= 4
+                    && b.points
+                        .last()
+                        .is_some_and(|&l| dist(&thin[l], &c0) < 1.5 * w.h)
+            }));
     let mut indices: Vec<u32> = Vec::new();
     let mut fit_points = Vec::new();
     if let Some(b) = &backward {
         indices.extend(b.points.iter().rev().map(|&i| i as u32));
-        fit_points.push(b.end);
+        if !closed {
+            fit_points.push(b.end);
+        }
         fit_points.extend(b.centroids.iter().rev());
     }
     indices.push(start as u32);

@@ -1,9 +1,11 @@
 //! The whole pipeline: cloud → thin cloud → ordered points → B-spline (paper §2–§5).
 
 use crate::bspline::{fit, BSpline, Fit, FitParams, ToleranceCriterion};
+use crate::corners::{Corner, CornerParams};
 pub use crate::emst::components;
 use crate::error::{Error, NotCurveLike, Result};
 use crate::mls::{thin_with, ThinParams, Thinning};
+use crate::neighbours::NeighbourIndex;
 use crate::ordering::{order, OrderParams, Ordering};
 use crate::outliers::{reject_outliers, OutlierParams, OutlierRejection};
 use crate::point::{add, dot, sub, validate_finite, Aabb, Point, Real};
@@ -42,6 +44,9 @@ pub struct ReconstructParams {
     /// Rejection of scattered outliers before thinning (not in the paper; on by default, see
     /// [`crate::outliers`]).
     pub outliers: OutlierParams,
+    /// Sharp corners kept by a fit in pieces (not in the paper; on by default, see
+    /// [`crate::corners`]).
+    pub corners: CornerParams,
 }
 
 impl Default for ReconstructParams {
@@ -57,6 +62,7 @@ impl Default for ReconstructParams {
             samples: 1000,
             component: None,
             outliers: OutlierParams::default(),
+            corners: CornerParams::default(),
         }
     }
 }
@@ -72,6 +78,7 @@ crate::setters::with_setters!(ReconstructParams {
     with_samples => samples: usize,
     with_component => component: Option<usize>,
     with_outliers => outliers: OutlierParams,
+    with_corners => corners: CornerParams,
 });
 
 /// The values the cloud-wide stages used (outlier step, thinning, ordering radius), automatic
@@ -113,6 +120,10 @@ pub struct CurveParams {
     pub closed_requested: Option<bool>,
     /// Number of samples.
     pub samples: usize,
+    /// Whether sharp corners were looked for ([`crate::corners`]).
+    pub corners: bool,
+    /// Smallest turning angle of a corner, in degrees.
+    pub corner_angle_deg: Real,
 }
 
 /// Wall time of each stage, in milliseconds.
@@ -176,6 +187,10 @@ pub struct CurveResult<const D: usize> {
     pub half_thickness: Vec<Real>,
     /// Whether the curve is closed.
     pub closed: bool,
+    /// The sharp corners the curve keeps, in curve order (see [`crate::corners`]; empty for a
+    /// smooth curve). A closed curve with corners is stored clamped, from its first corner
+    /// round to it again.
+    pub corners: Vec<Corner<D>>,
     /// Parameters used.
     pub params: CurveParams,
 }
@@ -340,7 +355,13 @@ fn check_single_component<const D: usize>(
     if (ordering.unvisited as Real) <= MAX_UNVISITED_SHARE * n as Real {
         return Ok(());
     }
-    let parts = components(walk_points, 2.0 * h);
+    // A handful of thin points cut off from the rest (a sharp crest the MLS step left
+    // behind) is no part of its own: only parts of at least `STRAY_PART` points count.
+    let least = STRAY_PART.max(n / 200);
+    let parts: Vec<Vec<u32>> = components(walk_points, 2.0 * h)
+        .into_iter()
+        .filter(|p| p.len() >= least)
+        .collect();
     Err(if parts.len() > 1 {
         NotCurveLike::FallsApart {
             sizes: parts.iter().map(Vec::len).collect(),
@@ -354,6 +375,10 @@ fn check_single_component<const D: usize>(
     }
     .into())
 }
+
+/// Fewest thin points of a part named in a [`NotCurveLike::FallsApart`] refusal (and at least
+/// 0.5 % of the walked points): smaller ones are stray thin points, not parts.
+pub const STRAY_PART: usize = 16;
 
 /// "812, 640, 12, …": the sizes of the first five pieces.
 fn sizes_text(parts: &[Vec<u32>]) -> String {
@@ -439,6 +464,7 @@ pub fn reconstruct_with<const D: usize>(
     let t = Instant::now();
     progress.start("B-spline fit", 1);
     let mut curve = fit_curve(&cloud, ordering, params)?;
+    keep_corners(&mut curve, &cloud, &local, params)?;
     curve.half_thickness = half_thickness_of(&curve.samples, &local, &cloud.kept);
     progress.finish();
     let t_fit = ms(t);
@@ -485,6 +511,7 @@ pub fn validate<const D: usize>(points: &[Point<D>], params: &ReconstructParams)
     validate_finite(points)?;
     params.thin.validate()?;
     params.outliers.validate()?;
+    params.corners.validate()?;
     if let Some(h) = params.order_h {
         if !(h > 0.0 && h.is_finite()) {
             return Err(Error::InvalidParameter {
@@ -721,13 +748,77 @@ pub(crate) fn fit_curve_of<const D: usize>(
             fit_tolerance,
             closed_requested: params.closed,
             samples: params.samples,
+            corners: params.corners.enabled,
+            corner_angle_deg: params.corners.min_angle_deg,
         },
         ordering,
         fit: fitted,
         samples,
         half_thickness: Vec::new(),
+        corners: Vec::new(),
         closed,
     })
+}
+
+/// Input points the corner steps look at: an order-independent subsample of the kept
+/// points of about this many.
+pub const CORNER_POINTS: usize = 200_000;
+
+/// Stage 5b: finds the sharp corners of `curve` ([`crate::corners`]) and, where there are any,
+/// replaces its smooth fit by one in pieces joined at them, and its samples by samples through
+/// them. `points` are the input points in the cloud's frame. Not in the paper.
+///
+/// # Errors
+/// The fit's errors.
+pub fn keep_corners<const D: usize>(
+    curve: &mut CurveResult<D>,
+    cloud: &CloudResult<D>,
+    points: &[Point<D>],
+    params: &ReconstructParams,
+) -> Result<()> {
+    if params.control_points.is_some()
+        || !crate::corners::any_candidate(
+            &curve.ordering.fit_points,
+            curve.closed,
+            cloud.params.h,
+            &params.corners,
+        )
+    {
+        return Ok(());
+    }
+    let kept_points = cloud.kept.gather(points);
+    let sample = crate::subset::working_subset(&kept_points, CORNER_POINTS);
+    let near = sample.gather(&kept_points);
+    let index = NeighbourIndex::new(&near)?;
+    let data = crate::corners::CornerData {
+        points: &near,
+        index: &index,
+        h: cloud.params.h,
+        half_thickness: cloud.thinning.half_thickness,
+    };
+    let fit_params = FitParams::default()
+        .with_degree(params.degree)
+        .with_tolerance(curve.params.fit_tolerance)
+        .with_criterion(ToleranceCriterion::Rms);
+    let found = crate::corners::fit_with_corners(
+        &curve.ordering.fit_points,
+        curve.closed,
+        &data,
+        &curve.samples,
+        &params.corners,
+        &fit_params,
+        0.5 * cloud.thinning.half_thickness,
+    )?;
+    if let Some(found) = found {
+        curve.samples =
+            crate::corners::samples_through(&found.fit.curve, params.samples, &found.corners);
+        curve.params.control_points = found.fit.control_points;
+        curve.params.degree = found.fit.curve.degree();
+        curve.ordering.fit_points = found.fit_points;
+        curve.fit = found.fit;
+        curve.corners = found.corners;
+    }
+    Ok(())
 }
 
 impl<const D: usize> CurveResult<D> {
@@ -737,6 +828,9 @@ impl<const D: usize> CurveResult<D> {
         translate(&mut self.samples, by);
         translate(&mut self.ordering.points, by);
         translate(&mut self.ordering.fit_points, by);
+        for c in &mut self.corners {
+            c.position = add(&c.position, by);
+        }
         self.fit.curve = translate_curve(&self.fit.curve, by)?;
         Ok(())
     }
@@ -748,14 +842,19 @@ impl<const D: usize> Reconstruction<D> {
     /// paper's Figs. 13–16.
     pub fn figure_svg(&self, input: &[Point<D>], title: &str) -> String {
         let subtitle = format!(
-            "{} points · H₀={:.4} · {} passes · h={:.4} · {} ordered · {} control points · {}",
+            "{} points · H₀={:.4} · {} passes · h={:.4} · {} ordered · {} control points · {}{}",
             self.cloud.input_points,
             self.cloud.params.thin.h0,
             self.cloud.thinning.passes.len(),
             self.cloud.params.h,
             self.curve.ordering.points.len(),
             self.curve.params.control_points,
-            if self.curve.closed { "closed" } else { "open" }
+            if self.curve.closed { "closed" } else { "open" },
+            match self.curve.corners.len() {
+                0 => String::new(),
+                1 => " · 1 corner".to_string(),
+                k => format!(" · {k} corners"),
+            }
         );
         let fig = crate::plot::Figure::new(title)
             .with_subtitle(subtitle)
@@ -764,7 +863,17 @@ impl<const D: usize> Reconstruction<D> {
             .with_ordered(&self.curve.ordering.points)
             .with_curve(&self.curve.samples)
             .with_control_polygon(self.bspline().control_points())
-            .with_closed(self.curve.closed);
+            .with_closed(self.curve.closed)
+            .with_markers(
+                self.curve
+                    .corners
+                    .iter()
+                    .map(|c| crate::plot::Marker {
+                        position: c.position,
+                        kind: crate::plot::MarkerKind::Corner,
+                    })
+                    .collect(),
+            );
         crate::plot::render_svg(&fig)
     }
 }

@@ -1,5 +1,6 @@
 //! Public-API tests of the whole pipeline: one test binary, a module per concern.
 
+mod corners;
 mod far_points;
 mod fuzz_lite;
 mod fuzz_regressions;

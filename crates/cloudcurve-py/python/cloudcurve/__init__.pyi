@@ -286,6 +286,10 @@ class Reconstruction:
         """The points the B-spline was fitted to, in curve order (new points, not input points)."""
 
     @property
+    def corners(self) -> list[dict[str, Any]]:
+        """The sharp corners the curve keeps, in curve order: ``position``, ``angle_deg``
+        (turning angle), ``parameter`` (the curve parameter, a knot of multiplicity p)."""
+    @property
     def params(self) -> dict[str, Any]:
         """Every parameter value used, automatic ones included (the result's ``parameters``)."""
 
@@ -520,6 +524,8 @@ def reconstruct(
     outlier_k: int = 8,
     outlier_factor: float = 4.0,
     outlier_local_factor: float = 4.0,
+    corners: bool = True,
+    corner_angle: float = 30.0,
 ) -> Reconstruction:
     """Reconstructs a B-spline curve from a thick 2D or 3D point cloud (Lee 2000, §2–§5).
 

@@ -38,6 +38,8 @@ pub(crate) struct Parameters<'a> {
     fit_tolerance: Real,
     closed_requested: Option<bool>,
     samples: usize,
+    corners: bool,
+    corner_angle_deg: Real,
     component: Option<usize>,
     reject_outliers: bool,
     outlier_k: usize,
@@ -57,6 +59,8 @@ impl<'a> Parameters<'a> {
             fit_tolerance: curve.fit_tolerance,
             closed_requested: curve.closed_requested,
             samples: curve.samples,
+            corners: curve.corners,
+            corner_angle_deg: curve.corner_angle_deg,
             component: cloud.component,
             reject_outliers: cloud.reject_outliers,
             outlier_k: cloud.outlier_k,
@@ -76,6 +80,7 @@ struct Document<'a, const D: usize> {
     dimension: usize,
     input_points: usize,
     closed: bool,
+    corners: Vec<Value>,
     curve: Curve<'a, D>,
     samples: Points<'a, D>,
     half_thickness: &'a [Real],
@@ -164,6 +169,7 @@ fn document<const D: usize>(rec: &Reconstruction<D>, timings: bool) -> Document<
         dimension: D,
         input_points: cloud.input_points,
         closed: one.closed,
+        corners: corners_json(&one.corners),
         curve: Curve::of(curve),
         samples: Points(&one.samples),
         half_thickness: &one.half_thickness,
@@ -176,6 +182,21 @@ fn document<const D: usize>(rec: &Reconstruction<D>, timings: bool) -> Document<
         diagnostics: diagnostics(rec),
         timings_ms: timings.then(|| serde_json::to_value(rec.timings).unwrap_or(Value::Null)),
     }
+}
+
+/// The `corners` array: `{"position": [..], "angle_deg": turning angle, "parameter": u}` for
+/// each sharp corner the curve keeps, in curve order ([`crate::corners`]).
+pub fn corners_json<const D: usize>(corners: &[crate::corners::Corner<D>]) -> Vec<Value> {
+    corners
+        .iter()
+        .map(|c| {
+            json!({
+                "position": &c.position[..],
+                "angle_deg": c.angle_deg,
+                "parameter": c.parameter,
+            })
+        })
+        .collect()
 }
 
 /// The result of [`crate::reconstruct::reconstruct`] as a `cloudcurve-result` JSON object.

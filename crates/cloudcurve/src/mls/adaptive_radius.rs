@@ -36,6 +36,10 @@ pub struct RadiusOutcome {
     pub rho: Real,
     /// Whether the search stopped at a cap (`h_max` or `max_neighbours`) before `ρ ≥ ρ₀`.
     pub capped: bool,
+    /// Whether the search stopped at a *corner*: the neighbourhood as a whole was not
+    /// elongated, but both of its halves on either side of the point were (see
+    /// [`collect_adaptive`]).
+    pub corner: bool,
 }
 
 /// Correlation of a 2D-like point set after rotating its principal axis to 45°:
@@ -63,36 +67,122 @@ impl RadiusSearch {
     }
 
     /// The stopping rule of Algorithm 2 at radius `h`: done once the set is elongated enough
-    /// (or `H` is fixed), capped at `h_max` or `max_neighbours`, else `None` (grow on).
-    fn decide<const D: usize>(&self, moments: &Moments<D>, h: Real) -> Option<RadiusOutcome> {
+    /// (or `H` is fixed), or once it is a corner (`corner` is asked only when the set is not
+    /// elongated, and decides from the collected offsets), capped at `h_max` or
+    /// `max_neighbours`, else `None` (grow on).
+    fn decide<const D: usize>(
+        &self,
+        moments: &Moments<D>,
+        h: Real,
+        corner: impl FnOnce() -> bool,
+    ) -> Option<RadiusOutcome> {
         let rho = if moments.n >= 2 {
             moments.correlation()
         } else {
             0.0
         };
-        if !self.adaptive || (moments.n >= self.min_neighbours && rho >= self.rho0) {
-            return Some(RadiusOutcome {
+        let outcome = |capped, corner| {
+            Some(RadiusOutcome {
                 h,
                 rho,
-                capped: false,
-            });
+                capped,
+                corner,
+            })
+        };
+        if !self.adaptive || (moments.n >= self.min_neighbours && rho >= self.rho0) {
+            return outcome(false, false);
+        }
+        if moments.n >= 2 * self.min_neighbours && corner() {
+            return outcome(false, true);
         }
         if h >= self.h_max || moments.n >= self.max_neighbours {
-            return Some(RadiusOutcome {
-                h,
-                rho,
-                capped: true,
-            });
+            return outcome(true, false);
         }
         None
     }
 }
+
+/// Growth of the neighbourhood (as a factor on its size) between two corner tests: the test
+/// walks over the whole neighbourhood, so it runs at sizes growing geometrically and costs a
+/// few walks over the final neighbourhood in all.
+const CORNER_TEST_GROWTH: Real = 1.25;
+
+/// When the corner test of a search runs next: at `next` collected points.
+struct CornerSchedule {
+    next: usize,
+}
+
+impl CornerSchedule {
+    fn new(min_neighbours: usize) -> Self {
+        CornerSchedule {
+            next: 2 * min_neighbours,
+        }
+    }
+
+    /// Whether the test is due at `n` points (and if so, schedules the next one).
+    fn due(&mut self, n: usize) -> bool {
+        if n < self.next {
+            return false;
+        }
+        self.next = ((n as Real * CORNER_TEST_GROWTH).ceil() as usize).max(n + 1);
+        true
+    }
+}
+
+/// Whether the offsets `v` (points relative to `P*`, whose principal axis is `axis`) form a
+/// *corner*: split by the hyperplane through `P*` normal to `axis`, each half holds at least
+/// `min_neighbours` points and [`CORNER_HALF_SHARE`] of them and is elongated on its own
+/// (correlation ≥ `rho0`), and the two halves' principal axes differ by more than 30°.
+///
+/// A neighbourhood centred at a sharp corner of the curve is never elongated as a whole,
+/// whatever its radius (its points follow two directions); each of its two arms is. The
+/// principal axis of such a set joins the two arms, so the split separates them. A blob or a
+/// filled region has halves that are half discs, never elongated, and a straight piece of
+/// curve is elongated as a whole long before its halves are, so neither is taken for a corner.
+fn is_corner<const D: usize>(
+    v: impl Iterator<Item = Point<D>>,
+    axis: &Point<D>,
+    rho0: Real,
+    min_neighbours: usize,
+) -> bool {
+    let mut halves = [Moments::<D>::default(), Moments::<D>::default()];
+    for p in v {
+        let side = usize::from(crate::point::dot(&p, axis) < 0.0);
+        halves[side].add(&p);
+    }
+    let n = halves[0].n + halves[1].n;
+    let elongated = halves.iter().all(|m| {
+        m.n >= min_neighbours
+            && m.n as Real >= CORNER_HALF_SHARE * n as Real
+            && m.correlation() >= rho0
+    });
+    // … and the two halves leave `P*` in directions that are not one line.
+    elongated && crate::point::dot(&halves[0].axis(), &halves[1].axis()).abs() < CORNER_HALF_COS
+}
+
+/// The axes of the two halves of a corner differ by more than 30°.
+const CORNER_HALF_COS: Real = 0.866_025_403_784_438_6;
+
+/// Each half of a corner holds at least this share of the neighbourhood: near an open end of
+/// a thick curve the half beyond a point off the centre line is a small cap whose directions
+/// from the point agree, and that is no corner.
+const CORNER_HALF_SHARE: Real = 0.3;
 
 /// Running unweighted moments of the collected set, relative to `P*`.
 struct Moments<const D: usize> {
     n: usize,
     sum: [Real; D],
     sq: [[Real; D]; D],
+}
+
+impl<const D: usize> Default for Moments<D> {
+    fn default() -> Self {
+        Moments {
+            n: 0,
+            sum: [0.0; D],
+            sq: [[0.0; D]; D],
+        }
+    }
 }
 
 impl<const D: usize> Moments<D> {
@@ -106,7 +196,7 @@ impl<const D: usize> Moments<D> {
         }
     }
 
-    fn correlation(&self) -> Real {
+    fn covariance(&self) -> [[Real; D]; D] {
         let n = self.n as Real;
         let mut cov = [[0.0; D]; D];
         for a in 0..D {
@@ -115,8 +205,17 @@ impl<const D: usize> Moments<D> {
                 cov[b][a] = cov[a][b];
             }
         }
-        let values = top_two_eigenvalues(&cov);
+        cov
+    }
+
+    fn correlation(&self) -> Real {
+        let values = top_two_eigenvalues(&self.covariance());
         correlation_from_eigenvalues(values.0, values.1)
+    }
+
+    /// The principal axis (unit eigenvector of the largest eigenvalue of the covariance).
+    fn axis(&self) -> Point<D> {
+        crate::linalg::symmetric_eigen(&self.covariance()).vectors[0]
     }
 }
 
@@ -156,18 +255,25 @@ pub fn collect_adaptive<const D: usize>(
     h_start: Real,
 ) -> RadiusOutcome {
     collector.start(seed, star, points);
-    let mut moments = Moments::<D> {
-        n: 0,
-        sum: [0.0; D],
-        sq: [[0.0; D]; D],
-    };
+    let mut moments = Moments::<D>::default();
+    let mut schedule = CornerSchedule::new(search.min_neighbours);
     let mut h = h_start.clamp(search.h0, search.h_max);
     loop {
         let first_new = collector.grow(points, connectivity, h);
         for &(j, _) in &collector.members[first_new..] {
             moments.add(&sub(&points[j as usize], star));
         }
-        if let Some(outcome) = search.decide(&moments, h) {
+        let members = &collector.members;
+        let corner = || {
+            schedule.due(moments.n)
+                && is_corner(
+                    members.iter().map(|&(j, _)| sub(&points[j as usize], star)),
+                    &moments.axis(),
+                    search.rho0,
+                    search.min_neighbours,
+                )
+        };
+        if let Some(outcome) = search.decide(&moments, h, corner) {
             return outcome;
         }
         h = search.grow(h);
@@ -185,11 +291,8 @@ pub fn ball_radius_from_sorted<const D: usize>(
     search: &RadiusSearch,
     h_start: Real,
 ) -> RadiusOutcome {
-    let mut moments = Moments::<D> {
-        n: 0,
-        sum: [0.0; D],
-        sq: [[0.0; D]; D],
-    };
+    let mut moments = Moments::<D>::default();
+    let mut schedule = CornerSchedule::new(search.min_neighbours);
     let mut h = h_start.clamp(search.h0, search.h_max);
     let mut k = 0;
     loop {
@@ -197,7 +300,16 @@ pub fn ball_radius_from_sorted<const D: usize>(
             moments.add(&sub(&points[sorted[k].0], star));
             k += 1;
         }
-        if let Some(outcome) = search.decide(&moments, h) {
+        let corner = || {
+            schedule.due(moments.n)
+                && is_corner(
+                    sorted[..k].iter().map(|&(j, _)| sub(&points[j], star)),
+                    &moments.axis(),
+                    search.rho0,
+                    search.min_neighbours,
+                )
+        };
+        if let Some(outcome) = search.decide(&moments, h, corner) {
             return outcome;
         }
         h = search.grow(h);

@@ -402,6 +402,7 @@ pub fn reconstruct_pipe(
             },
             samples: refit.curve.sample(params.spine.samples),
             half_thickness: Vec::new(),
+            corners: Vec::new(),
             closed: refinement.closed,
             ordering: Ordering {
                 fit_points: centroids,

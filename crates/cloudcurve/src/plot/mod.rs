@@ -122,6 +122,8 @@ pub enum MarkerKind {
     Junction,
     /// A crossing: a filled diamond.
     Crossing,
+    /// A sharp corner of a curve ([`crate::corners`]): a filled triangle.
+    Corner,
 }
 
 /// A marked point of [`Figure::markers`].

@@ -271,6 +271,7 @@ fn legend_entries(l: &Layers) -> Vec<Entry> {
         (MarkerKind::End, "end", "ends"),
         (MarkerKind::Junction, "junction", "junctions"),
         (MarkerKind::Crossing, "crossing", "crossings"),
+        (MarkerKind::Corner, "corner", "corners"),
     ] {
         let n = l.markers.iter().filter(|(_, k)| *k == kind).count();
         if n > 0 {
@@ -486,7 +487,8 @@ fn ring(x: f64, y: f64, r: f64) -> Circle {
 }
 
 /// The markers of one kind at the pixel positions `at`: rings for ends, filled squares for
-/// junctions, filled diamonds for crossings, all about 10 px across at `zoom` 1.
+/// junctions, filled diamonds for crossings, filled triangles for corners, all about 10 px
+/// across at `zoom` 1.
 fn marker_path(kind: MarkerKind, at: &[(f64, f64)], zoom: f64) -> Path {
     let r = 5.0 * zoom;
     let mut d = String::new();
@@ -521,12 +523,25 @@ fn marker_path(kind: MarkerKind, at: &[(f64, f64)], zoom: f64) -> Path {
                     px(y)
                 ));
             }
+            MarkerKind::Corner => {
+                let q = 1.2 * r;
+                d.push_str(&format!(
+                    "M{} {}L{} {}L{} {}Z",
+                    px(x),
+                    px(y - q),
+                    px(x + q),
+                    px(y + 0.75 * q),
+                    px(x - q),
+                    px(y + 0.75 * q)
+                ));
+            }
         }
     }
     let (class, fill) = match kind {
         MarkerKind::End => ("end-markers", "white"),
         MarkerKind::Junction => ("junction-markers", MARKER),
         MarkerKind::Crossing => ("crossing-markers", "#ffd400"),
+        MarkerKind::Corner => ("corner-markers", "#e8412c"),
     };
     Path::new()
         .set("class", class)
@@ -550,7 +565,12 @@ fn draw_network(l: &Layers, proj: &dyn Fn(&P3) -> (f64, f64), zoom: f64) -> Grou
             ));
         }
     }
-    for kind in [MarkerKind::End, MarkerKind::Junction, MarkerKind::Crossing] {
+    for kind in [
+        MarkerKind::End,
+        MarkerKind::Junction,
+        MarkerKind::Crossing,
+        MarkerKind::Corner,
+    ] {
         let at: Vec<(f64, f64)> = l
             .markers
             .iter()
