@@ -96,7 +96,8 @@ def test_signature_defaults_are_the_library_defaults():
     sig = inspect.signature(cloudcurve.graph)
     got = {k: v.default for k, v in sig.parameters.items() if k != "points"}
     want = dict(cloudcurve._native._reconstruct_defaults())
-    del want["component"], want["closed"]
+    # A network's curves are fitted smooth: no component, closed or corner keywords.
+    del want["component"], want["closed"], want["corners"], want["corner_angle"]
     want.update(cloudcurve._native._graph_defaults())
     assert got == want
 

@@ -2,6 +2,7 @@
 against scipy, parameters, determinism and the forms of input accepted."""
 
 import inspect
+import json
 
 import numpy as np
 import pytest
@@ -269,3 +270,31 @@ def test_generate_shapes():
     assert p.name == "pipe-trefoil" and p.normals.shape == (400, 3)
     np.testing.assert_allclose(np.linalg.norm(p.normals, axis=1), 1.0)
     assert "Synthetic" in repr(p)
+
+
+def _square(n=4000, seed=3, sigma=0.06):
+    """A noisy square outline of side 6 (corners at ±3, ±3)."""
+    rng = np.random.default_rng(seed)
+    t = rng.uniform(0.0, 24.0, n)
+    side, s = np.divmod(t, 6.0)
+    x = np.select([side == 0, side == 1, side == 2], [-3.0 + s, 3.0 + 0 * s, 3.0 - s], -3.0 + 0 * s)
+    y = np.select([side == 0, side == 1, side == 2], [-3.0 + 0 * s, -3.0 + s, 3.0 + 0 * s], 3.0 - s)
+    return np.column_stack([x, y]) + rng.normal(0.0, sigma, (n, 2))
+
+
+def test_corners_are_reported_and_lie_on_the_curve():
+    rec = cloudcurve.reconstruct(_square())
+    assert rec.closed and len(rec.corners) == 4
+    want = np.array([[3, 3], [3, -3], [-3, 3], [-3, -3]], dtype=float)
+    interpolate = pytest.importorskip("scipy.interpolate")
+    curve = interpolate.BSpline(rec.knots, rec.control_points, rec.degree)
+    for c in rec.corners:
+        p = np.array(c["position"])
+        assert np.min(np.linalg.norm(want - p, axis=1)) < 0.15
+        assert abs(c["angle_deg"] - 90.0) < 15.0
+        assert np.linalg.norm(curve(c["parameter"]) - p) < 1e-9
+    assert json.loads(rec.to_json())["corners"] == rec.corners
+    smooth = cloudcurve.reconstruct(_square(), corners=False)
+    assert smooth.corners == [] and smooth.params["corners"] is False
+    with pytest.raises(cloudcurve.InvalidParameterError, match="corner-angle"):
+        cloudcurve.reconstruct(_square(), corner_angle=200.0)

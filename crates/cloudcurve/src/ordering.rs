@@ -26,6 +26,9 @@ pub struct OrderParams {
     /// Largest turn allowed between two steps, in degrees (default 60): a candidate behind
     /// this cone is never taken, so the walk cannot double back.
     pub max_turn_degrees: Real,
+    /// Whether a walk that finds nothing ahead may turn a sharp corner (default `true`; see
+    /// `Walker::corner_turn`).
+    pub corner_turns: bool,
 }
 
 crate::setters::with_setters!(OrderParams {
@@ -33,6 +36,7 @@ crate::setters::with_setters!(OrderParams {
     with_seed => seed: u64,
     with_start => start: Option<usize>,
     with_max_turn_degrees => max_turn_degrees: Real,
+    with_corner_turns => corner_turns: bool,
 });
 
 impl OrderParams {
@@ -43,6 +47,7 @@ impl OrderParams {
             seed: 0,
             start: None,
             max_turn_degrees: 60.0,
+            corner_turns: true,
         }
     }
 }
@@ -104,6 +109,8 @@ struct Walker<'a, const D: usize> {
     ahead: Vec<(Real, usize)>,
     /// Fewest other thin points within `h/2` of a start point (see [`MIN_SUPPORT_SHARE`]).
     min_support: usize,
+    /// [`OrderParams::corner_turns`].
+    corner_turns: bool,
     /// Support of each thin point, computed when first needed (`u32::MAX` = not yet).
     support_cache: Vec<std::cell::Cell<u32>>,
 }
@@ -442,7 +449,11 @@ impl<const D: usize> Walker<'_, D> {
             }
             // The first walk turns only once it has left its start, and never into the ball
             // round the start, which the second walk leaves from.
-            if best.is_none() && !first_step && !(first && walk.points.len() <= CORNER_MIN_STEPS) {
+            if best.is_none()
+                && self.corner_turns
+                && !first_step
+                && !(first && walk.points.len() <= CORNER_MIN_STEPS)
+            {
                 let reserved = first.then_some(start);
                 best = self.corner_turn(&c, *step_id, reference, reserved);
                 if best.is_some() {
@@ -540,6 +551,7 @@ pub fn order<const D: usize>(thin: &[Point<D>], params: &OrderParams) -> Result<
         cands: Vec::new(),
         ahead: Vec::new(),
         min_support: 0,
+        corner_turns: params.corner_turns,
         support_cache: (0..n).map(|_| std::cell::Cell::new(u32::MAX)).collect(),
     };
     w.min_support = min_support(&w);

@@ -376,6 +376,11 @@ fn check_single_component<const D: usize>(
     .into())
 }
 
+/// The ordering walk may turn sharp corners only while `h` is at most this many
+/// half-thicknesses of the cloud (2.8–3.1 where the thinning found the cloud's width; a star
+/// whose points are blurred into blobs reaches 3.5–5.5).
+pub const CORNER_TURN_MAX_H: Real = 3.25;
+
 /// Fewest thin points of a part named in a [`NotCurveLike::FallsApart`] refusal (and at least
 /// 0.5 % of the walked points): smaller ones are stray thin points, not parts.
 pub const STRAY_PART: usize = 16;
@@ -678,6 +683,10 @@ pub fn order_curve<const D: usize>(
         &walk_points,
         &OrderParams {
             seed: params.seed,
+            // A corner turn reaches 3h: with an ordering radius far above the cloud's
+            // thickness (most neighbourhoods capped, the corners blurred into blobs) it would
+            // jump across the figure, and a refusal is the truthful answer.
+            corner_turns: h <= CORNER_TURN_MAX_H * cloud.thinning.half_thickness,
             ..OrderParams::new(h)
         },
     )?;
