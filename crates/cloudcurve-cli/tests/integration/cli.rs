@@ -606,3 +606,94 @@ fn pipe_writes_the_spine_for_cad_and_several_meshes_at_once() {
         faces
     );
 }
+
+/// A noisy square of side 6: its four corners are listed in the JSON, marked in the SVG, and
+/// the curve interpolates them; `--no-corners` fits one smooth (periodic) curve instead and
+/// `--corner-angle` out of range is refused by name.
+#[test]
+fn corners_of_a_square_are_listed_marked_and_switched_off() {
+    let d = Dir::new("corners");
+    let mut text = String::new();
+    let mut state: u64 = 12345;
+    let mut uniform = || {
+        state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    };
+    for _ in 0..4000 {
+        let t = 24.0 * uniform();
+        let (side, s) = ((t / 6.0).floor(), t % 6.0);
+        let (x, y) = match side as i32 {
+            0 => (-3.0 + s, -3.0),
+            1 => (3.0, -3.0 + s),
+            2 => (3.0 - s, 3.0),
+            _ => (-3.0, 3.0 - s),
+        };
+        let (dx, dy) = (0.2 * (uniform() - 0.5), 0.2 * (uniform() - 0.5));
+        text.push_str(&format!("{} {}\n", x + dx, y + dy));
+    }
+    d.write("square.xyz", &text);
+    let o = cloudcurve(
+        &[
+            "reconstruct",
+            "square.xyz",
+            "-o",
+            "sq.json",
+            "--svg",
+            "sq.svg",
+            "-q",
+        ],
+        d.root(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v = d.json("sq.json");
+    let corners = v["corners"].as_array().unwrap();
+    assert_eq!(corners.len(), 4, "{corners:?}");
+    for c in corners {
+        let p = c["position"].as_array().unwrap();
+        let (x, y) = (p[0].as_f64().unwrap(), p[1].as_f64().unwrap());
+        assert!(
+            (x.abs() - 3.0).abs() < 0.15 && (y.abs() - 3.0).abs() < 0.15,
+            "{c}"
+        );
+        assert!(
+            (c["angle_deg"].as_f64().unwrap() - 90.0).abs() < 15.0,
+            "{c}"
+        );
+    }
+    assert_eq!(v["closed"], true);
+    assert_eq!(v["parameters"]["corners"], true);
+    assert!(d.text("sq.svg").contains("corner-markers"));
+
+    let o = cloudcurve(
+        &[
+            "reconstruct",
+            "square.xyz",
+            "-o",
+            "smooth.json",
+            "-q",
+            "--no-corners",
+        ],
+        d.root(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v = d.json("smooth.json");
+    assert_eq!(v["corners"].as_array().unwrap().len(), 0);
+    assert_eq!(v["curve"]["periodic"], true);
+
+    let o = cloudcurve(
+        &[
+            "reconstruct",
+            "square.xyz",
+            "-o",
+            "bad.json",
+            "--corner-angle",
+            "0",
+        ],
+        d.root(),
+    );
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("corner-angle"), "{}", stderr(&o));
+    assert!(!d.root().join("bad.json").exists());
+}
