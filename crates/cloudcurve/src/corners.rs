@@ -180,6 +180,18 @@ fn line_of<const D: usize>(pts: &[Point<D>]) -> Option<(Point<D>, Point<D>)> {
     Some((mean, d))
 }
 
+/// The fit point after (`forward`) or before `j` of `m`, wrapping round a closed curve;
+/// `None` past an open curve's end.
+fn neighbour(j: usize, m: usize, closed: bool, forward: bool) -> Option<usize> {
+    match (forward, closed) {
+        (true, _) if j + 1 < m => Some(j + 1),
+        (true, true) => Some(0),
+        (false, _) if j > 0 => Some(j - 1),
+        (false, true) => Some(m - 1),
+        _ => None,
+    }
+}
+
 /// The fit points within the window `[gap, reach]` of arc length before (`step = −1`) or
 /// after (`+1`) point `i`, in curve order; empty when an open curve ends first.
 fn window<const D: usize>(
@@ -196,12 +208,8 @@ fn window<const D: usize>(
     let mut s = 0.0;
     let mut j = i;
     for _ in 1..m {
-        let next = match (forward, closed) {
-            (true, _) if j + 1 < m => j + 1,
-            (true, true) => 0,
-            (false, _) if j > 0 => j - 1,
-            (false, true) => m - 1,
-            _ => break,
+        let Some(next) = neighbour(j, m, closed, forward) else {
+            break;
         };
         s += dist(&pts[j], &pts[next]);
         j = next;
@@ -262,12 +270,8 @@ fn candidates<const D: usize>(
             let mut s = 0.0;
             let mut j = i;
             for _ in 1..m {
-                let next = match (forward, closed) {
-                    (true, _) if j + 1 < m => j + 1,
-                    (true, true) => 0,
-                    (false, _) if j > 0 => j - 1,
-                    (false, true) => m - 1,
-                    _ => break,
+                let Some(next) = neighbour(j, m, closed, forward) else {
+                    break;
                 };
                 s += dist(&pts[j], &pts[next]);
                 j = next;
@@ -610,12 +614,8 @@ fn splice<const D: usize>(
             let mut j = c.index;
             let mut s = 0.0;
             for _ in 1..m {
-                let next = match (forward, closed) {
-                    (true, _) if j + 1 < m => j + 1,
-                    (true, true) => 0,
-                    (false, _) if j > 0 => j - 1,
-                    (false, true) => m - 1,
-                    _ => break,
+                let Some(next) = neighbour(j, m, closed, forward) else {
+                    break;
                 };
                 s += dist(&pts[j], &pts[next]);
                 j = next;
