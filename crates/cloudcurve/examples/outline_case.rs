@@ -5,16 +5,19 @@
 //! ```sh
 //! cargo run --release -p cloudcurve --example outline_case -- star 1000 gauss 0.005
 //! cargo run --release -p cloudcurve --example outline_case -- square 10000 band 0.01
+//! cargo run --release -p cloudcurve --example outline_case -- sketch:fish 300 band 0.05
 //! ```
 //!
-//! Arguments: outline name, points, `gauss` or `band`, the noise half-width as a share of the
-//! outline's length; `SEED` as for `outline_table` (default 7).
+//! Arguments: outline name (or `sketch:` and a sparse sketch's name, as in `sparse_table`),
+//! points, `gauss` or `band`, the noise half-width as a share of the length; `SEED` as for
+//! `outline_table` (default 7).
 
 use std::io::Write;
 
 use cloudcurve::generate::outline::{
     outline2, Outline, OutlineNoise, OutlineParams, OutlineSynthetic,
 };
+use cloudcurve::generate::sketch::{sketch2, sketch_length, Sketch, SketchParams};
 use cloudcurve::generate::{curve2, GenerateParams, Shape2, Synthetic, Thickness};
 use cloudcurve::metrics::{compare_polylines, PolylineIndex};
 use cloudcurve::ordering::{order, OrderParams};
@@ -58,25 +61,51 @@ fn main() {
         );
         return;
     }
-    let outline: Outline = name.parse().expect("outline name");
     let kind = args.get(2).map_or("gauss", String::as_str);
     let share: f64 = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(0.005);
     let seed: u64 = std::env::var("SEED")
         .ok()
         .and_then(|s| s.parse().ok())
         .unwrap_or(7);
+    let noise_of = |length: f64| {
+        if kind == "band" {
+            OutlineNoise::Band {
+                half_width: share * length,
+            }
+        } else {
+            OutlineNoise::Gaussian {
+                sigma: share * length / 2.0,
+            }
+        }
+    };
+    if let Some(sketch) = name.strip_prefix("sketch:") {
+        let sketch: Sketch = sketch.parse().expect("sketch name");
+        let length = sketch_length(sketch);
+        let s = sketch2(
+            sketch,
+            &SketchParams::default()
+                .with_points(n)
+                .with_seed(seed)
+                .with_noise(noise_of(length)),
+        )
+        .expect("generate");
+        println!(
+            "{sketch} n={n} {kind} {share}: w = {:.4}, length {length:.3}",
+            s.synthetic.mean_half_thickness
+        );
+        let o = OutlineSynthetic {
+            corners: Vec::new(),
+            length,
+            synthetic: s.synthetic,
+        };
+        run(&o.synthetic, &o);
+        return;
+    }
+    let outline: Outline = name.parse().expect("outline name");
     let length = outline2(outline, &OutlineParams::default())
         .expect("outline")
         .length;
-    let noise = if kind == "band" {
-        OutlineNoise::Band {
-            half_width: share * length,
-        }
-    } else {
-        OutlineNoise::Gaussian {
-            sigma: share * length / 2.0,
-        }
-    };
+    let noise = noise_of(length);
     let s = outline2(
         outline,
         &OutlineParams::default()

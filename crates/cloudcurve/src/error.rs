@@ -157,6 +157,24 @@ pub enum NotCurveLike {
         /// The cap on the radius.
         h_max: Real,
     },
+    /// Found only by the second attempt for very thick curves
+    /// ([`crate::mls::ThinParams::thick_retry`]): the band is wider than
+    /// [`crate::reconstruct::THICK_MAX_WIDTH_SHARE`] of the curve through it, as a filled
+    /// region or a blob is.
+    #[error(
+        "most points found an elongated neighbourhood only at ρ₀ = {rho0}, and then the \
+         points form a band {width:.4} wide around a curve only {length:.4} long (shorter \
+         than five widths), so the cloud looks like a filled region or a blob rather than a \
+         thick curve; if it is a curve, give --rho0 (0.5 or lower) to accept it"
+    )]
+    TooThick {
+        /// Width of the band (twice the median half-thickness along the curve).
+        width: Real,
+        /// Length of the curve through it.
+        length: Real,
+        /// The correlation threshold of the second attempt.
+        rho0: Real,
+    },
     /// The thin cloud falls apart into separate parts at gaps wider than the ordering walk
     /// bridges.
     #[error(
@@ -204,6 +222,7 @@ impl NotCurveLike {
     pub fn options(&self) -> &'static [&'static str] {
         match self {
             NotCurveLike::NotElongated { .. } => &["h-max", "rho0"],
+            NotCurveLike::TooThick { .. } => &["rho0"],
             NotCurveLike::FallsApart { .. } => &["component", "h"],
             NotCurveLike::WalkIncomplete { .. } => &[],
             NotCurveLike::TooFewOrdered { .. } => &["h"],

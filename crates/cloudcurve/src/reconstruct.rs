@@ -4,7 +4,9 @@ use crate::bspline::{fit, BSpline, Fit, FitParams, ToleranceCriterion};
 use crate::corners::{Corner, CornerParams};
 pub use crate::emst::components;
 use crate::error::{Error, NotCurveLike, Result};
-use crate::mls::{thin_with, ThinParams, Thinning};
+use crate::mls::{
+    ball_elongated_share, thin_with, ThinParams, Thinning, THICK_H_MAX_SHARE, THICK_RHO0,
+};
 use crate::neighbours::NeighbourIndex;
 use crate::ordering::{order, OrderParams, Ordering};
 use crate::outliers::{reject_outliers, OutlierParams, OutlierRejection};
@@ -342,6 +344,45 @@ fn check_elongated<const D: usize>(thinning: &Thinning<D>, n: usize) -> Result<(
     Ok(())
 }
 
+/// Widest band, as a share of the length of the curve through it, that the second attempt for
+/// very thick curves ([`ThinParams::thick_retry`]) accepts. A ring 10 % of its length thick
+/// is 0.1; a filled 3:1 rectangle or an elongated Gaussian blob is 0.3–0.5.
+pub const THICK_MAX_WIDTH_SHARE: Real = 0.2;
+
+/// After the second attempt for very thick curves, refuses a band wider than
+/// [`THICK_MAX_WIDTH_SHARE`] of the fitted curve's length: at `ρ₀ = 0.5` a filled rectangle
+/// of 3:1 or an elongated blob has elongated neighbourhoods too, and only the length of the
+/// curve through it tells it from a thick ring or stroke.
+///
+/// A limit on how tightly the curve may bend (a wandering curve in a filled region bends
+/// more than a band can) was tried and dropped: sparse thick clouds of real curves turn by
+/// 130–150° within an arc as long as the band is wide (at the tips of a blob or a fish's
+/// tail), as much as a curve wandering through 150 points in a 3:1 rectangle.
+fn check_not_too_thick<const D: usize>(
+    cloud: &CloudResult<D>,
+    curve: &CurveResult<D>,
+) -> Result<()> {
+    let t = &cloud.thinning;
+    if !t.params.thick_retry {
+        return Ok(());
+    }
+    let s = &curve.samples;
+    let mut length: Real = s.windows(2).map(|w| crate::point::dist(&w[0], &w[1])).sum();
+    if curve.closed && s.len() > 2 {
+        length += crate::point::dist(&s[s.len() - 1], &s[0]);
+    }
+    let width = 2.0 * crate::stats::median_or(&curve.half_thickness, 0.0);
+    if width > THICK_MAX_WIDTH_SHARE * length {
+        return Err(NotCurveLike::TooThick {
+            width,
+            length,
+            rho0: t.params.rho0,
+        }
+        .into());
+    }
+    Ok(())
+}
+
 /// Refuses a thin cloud that the ordering walk covered only in part: it falls apart into
 /// separate pieces (or branches), and one curve through one of them would silently drop the
 /// rest. The refusal names the pieces, found by cutting the thin cloud's EMST at gaps wider
@@ -471,6 +512,7 @@ pub fn reconstruct_with<const D: usize>(
     let mut curve = fit_curve(&cloud, ordering, params)?;
     keep_corners(&mut curve, &cloud, &local, params)?;
     curve.half_thickness = half_thickness_of(&curve.samples, &local, &cloud.kept);
+    check_not_too_thick(&cloud, &curve)?;
     progress.finish();
     let t_fit = ms(t);
 
@@ -597,12 +639,45 @@ pub fn thin_cloud<const D: usize>(
             got: kept.len(),
         });
     }
-    let thinning = if kept.is_all() {
-        thin_with(points, &params.thin, progress)?
+    let gathered;
+    let cloud: &[Point<D>] = if kept.is_all() {
+        points
     } else {
-        thin_with(&kept.gather(points), &params.thin, progress)?
+        gathered = kept.gather(points);
+        &gathered
     };
-    check_elongated(&thinning, kept.len())?;
+    let mut thinning = thin_with(cloud, &params.thin, progress)?;
+    if let Err(refusal) = check_elongated(&thinning, kept.len()) {
+        // A very thick curve: once more with the second attempt's ρ₀ and h_max.
+        let retry = params.thin.thick_retry
+            && params.thin.adaptive
+            && params.thin.h_max.is_none()
+            && params.thin.rho0 > THICK_RHO0
+            && matches!(
+                refusal,
+                Error::NotCurveLike(NotCurveLike::NotElongated { .. })
+            );
+        if !retry {
+            return Err(refusal);
+        }
+        let diagonal = Aabb::of(cloud).map_or(0.0, |b| b.diagonal());
+        let thick = params
+            .thin
+            .clone()
+            .with_rho0(THICK_RHO0)
+            .with_h_max(Some(THICK_H_MAX_SHARE * diagonal));
+        if ball_elongated_share(cloud, &thick, THICK_H_MAX_SHARE * diagonal)?
+            < 1.0 - MAX_CAPPED_SHARE
+        {
+            return Err(refusal);
+        }
+        let second = thin_with(cloud, &thick, progress)?;
+        if check_elongated(&second, kept.len()).is_err() {
+            return Err(refusal);
+        }
+        thinning = second;
+        thinning.params.thick_retry = true;
+    }
     let h = params.order_h.unwrap_or_else(|| {
         let last_radius = thinning.passes.last().map_or(0.0, |p| p.median_radius);
         resolve_order_radius(last_radius, thinning.spacing, thinning.params.h0)

@@ -12,7 +12,10 @@
 //!   constant-radius pipe, perturbed along the normal, with unit normals;
 //! * **outlines with sharp corners** ([`outline::outline2`]): polygons, a star, an L, a
 //!   zig-zag, a D and a rounded rectangle, in a uniform band or with Gaussian noise, with their
-//!   corners.
+//!   corners;
+//! * **sparse, noisy sketches** ([`sketch::sketch2`]): a circle, an ellipse, a blob, an arc,
+//!   an S, a sine and a fish with a forked tail, for clouds of a few hundred points whose noise
+//!   band is a sizeable share of the length.
 //!
 //! Every generator returns a [`Synthetic`]: the points in a seeded shuffled order, the true
 //! centre as a dense arc-length-even polyline, the closed flag and the thickness figures the
@@ -46,6 +49,7 @@
 pub mod network;
 pub mod outline;
 mod shapes;
+pub mod sketch;
 mod spine;
 #[cfg(test)]
 mod tests;

@@ -10,5 +10,8 @@ pub mod weights;
 pub use adaptive_radius::{collect_adaptive, RadiusOutcome, RadiusSearch, MAX_RADIUS_STEPS};
 pub use collect::{Collector, Connectivity, Neighbourhood};
 pub use regression::{mls_step, Step};
-pub use thinning::{thin, thin_with, PassReport, ThinParams, Thinning};
+pub use thinning::{
+    ball_elongated_share, thin, thin_with, PassReport, ThinParams, Thinning, THICK_H_MAX_SHARE,
+    THICK_RHO0,
+};
 pub use weights::Weight;

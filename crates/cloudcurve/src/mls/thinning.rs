@@ -57,7 +57,28 @@ pub struct ThinParams {
     /// neighbourhood would hold a number of points proportional to the density and the
     /// thinning would cost O(N²); with it the cost is O(N log N).
     pub work_points: usize,
+    /// A second attempt for very thick curves (default on): when the first pass leaves more
+    /// than half the points without an elongated neighbourhood, `h_max` is automatic and `ρ₀`
+    /// is above [`THICK_RHO0`], the reconstruction thins once more with `ρ₀ =`
+    /// [`THICK_RHO0`] and `h_max =` [`THICK_H_MAX_SHARE`] × the bounding-box diagonal, and
+    /// keeps that thinning if most points then find an elongated neighbourhood
+    /// (`reconstruct::thin_cloud`, docs/METHOD.md §2.4a). Not in the paper.
+    pub thick_retry: bool,
 }
+
+/// `ρ₀` of the second attempt for very thick curves ([`ThinParams::thick_retry`]).
+///
+/// A band of half-width r around a circle of radius R has, at best, a neighbourhood
+/// correlation of about `(a − 1)/(a + 1)` with `a = √15 R / (2r)` (the variance across the
+/// band, `r²/3`, plus that of the arc's sagitta, `H⁴/45R²`, against `H²/3` along it): 0.72 for
+/// R = 3.2 r, a ring 10 % of its length thick. `ρ₀ = 0.7` is then out of reach and 0.5
+/// (R ≥ 1.6 r) is not; a filled region or uniform noise stays near 0.
+pub const THICK_RHO0: Real = 0.5;
+
+/// `h_max` of the second attempt for very thick curves, as a share of the bounding-box
+/// diagonal: the best neighbourhood above sits at `H = (15)^¼ √(R r)`, 1.5–2 r for the
+/// thickest curves, which a band a fifth of the extent wide can push past the default 0.2.
+pub const THICK_H_MAX_SHARE: Real = 0.3;
 
 impl Default for ThinParams {
     fn default() -> Self {
@@ -74,6 +95,7 @@ impl Default for ThinParams {
             min_neighbours: 12,
             max_neighbours: 3000,
             work_points: 10_000,
+            thick_retry: true,
         }
     }
 }
@@ -91,6 +113,7 @@ crate::setters::with_setters!(ThinParams {
     with_min_neighbours => min_neighbours: usize,
     with_max_neighbours => max_neighbours: usize,
     with_work_points => work_points: usize,
+    with_thick_retry => thick_retry: bool,
 });
 
 /// The values the thinning actually used, automatic ones included.
@@ -120,6 +143,9 @@ pub struct ResolvedThinParams {
     pub max_neighbours: usize,
     /// Number of points in the working subset (all of them for a small cloud).
     pub work_points: usize,
+    /// Whether this is the second attempt for very thick curves
+    /// ([`ThinParams::thick_retry`]): `rho0` and `h_max` are then its values.
+    pub thick_retry: bool,
 }
 
 /// What one pass did.
@@ -218,6 +244,23 @@ fn pilot_h0<const D: usize>(
         // Heavy duplication: fall back to a share of the extent.
         return (diagonal / 100.0).max(Real::MIN_POSITIVE);
     }
+    let radii: Vec<Real> = ball_searches(points, index, params, h_max, d10)
+        .iter()
+        .map(|o| o.h)
+        .collect();
+    (PILOT_SHARE * median_or(&radii, 0.0)).max(d10)
+}
+
+/// Algorithm 2 with plain ball neighbourhoods from `d10`, on about [`PILOT_POINTS`] of
+/// `points`.
+fn ball_searches<const D: usize>(
+    points: &[Point<D>],
+    index: &NeighbourIndex<D>,
+    params: &ThinParams,
+    h_max: Real,
+    d10: Real,
+) -> Vec<RadiusOutcome> {
+    let n = points.len();
     let chosen: Vec<usize> = match hash_sample(points, PILOT_POINTS) {
         Some(c) => c.into_iter().map(|i| i as usize).collect(),
         None => (0..n).collect(),
@@ -231,14 +274,41 @@ fn pilot_h0<const D: usize>(
         max_neighbours: params.max_neighbours,
         adaptive: true,
     };
-    let radii: Vec<Real> = chosen
+    chosen
         .par_iter()
         .map(|&i| {
             let sorted = index.nearest(&points[i], search.max_neighbours.min(n));
-            ball_radius_from_sorted(points, &points[i], &sorted, &search, d10).h
+            ball_radius_from_sorted(points, &points[i], &sorted, &search, d10)
         })
-        .collect();
-    (PILOT_SHARE * median_or(&radii, 0.0)).max(d10)
+        .collect()
+}
+
+/// Share of about [`PILOT_POINTS`] points (of the working subset) whose *ball* neighbourhood
+/// (Fig. 5(a)) reaches `ρ ≥ params.rho0` before `h_max`: the guard of the second attempt for
+/// very thick curves ([`ThinParams::thick_retry`]). Unlike a walk along the EMST, which in
+/// uniform noise can follow a chance branch of the tree that looks elongated, a ball sees the
+/// cloud as it is: around a thick curve most balls are elongated at some radius, in noise or
+/// a filled region almost none are.
+///
+/// # Errors
+/// Those of [`NeighbourIndex::new`].
+pub fn ball_elongated_share<const D: usize>(
+    points: &[Point<D>],
+    params: &ThinParams,
+    h_max: Real,
+) -> Result<Real> {
+    let work = working_subset(points, params.work_points).gather(points);
+    if work.len() < 2 {
+        return Ok(0.0);
+    }
+    let index = NeighbourIndex::new(&work)?;
+    let d10 = median_kth_neighbour_distance(&index, &work, 10.min(work.len() - 1), 20_000);
+    if d10 <= 0.0 {
+        return Ok(0.0);
+    }
+    let outcomes = ball_searches(&work, &index, params, h_max, d10);
+    let elongated = outcomes.iter().filter(|o| !o.capped).count();
+    Ok(elongated as Real / outcomes.len().max(1) as Real)
 }
 
 /// The smallest increment that grows `H` from `h0` to `h_max` in at most
@@ -486,6 +556,7 @@ impl Setup {
             min_neighbours: params.min_neighbours,
             max_neighbours: params.max_neighbours,
             work_points: work.len(),
+            thick_retry: false,
         };
         let search = RadiusSearch {
             h0,

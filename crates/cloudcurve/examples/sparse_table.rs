@@ -1,0 +1,130 @@
+//! Prints how `reconstruct` does on sparse, noisy sketches (`cloudcurve::generate::sketch`):
+//! the Hausdorff distance to the truth in noise half-widths r, the coverage of the truth
+//! within r, and whether the curve came back open or closed as the truth is.
+//!
+//! ```sh
+//! cargo run --release -p cloudcurve --example sparse_table                 # 150, 300, 600 points
+//! cargo run --release -p cloudcurve --example sparse_table -- 1000         # other sizes
+//! SEED=3 cargo run --release -p cloudcurve --example sparse_table          # another seed
+//! SUMMARY=1 cargo run --release -p cloudcurve --example sparse_table       # the summary only
+//! ```
+//!
+//! A thickness of k % is a full width of k % of the curve's length: a uniform band of
+//! half-width r = k/2 % of the length, or Gaussian noise with 2σ = r.
+
+use cloudcurve::generate::outline::OutlineNoise;
+use cloudcurve::generate::sketch::{sketch2, sketch_length, Sketch, SketchParams};
+use cloudcurve::metrics::compare_polylines;
+use cloudcurve::reconstruct::{reconstruct, ReconstructParams};
+
+fn main() {
+    let sizes: Vec<usize> = std::env::args()
+        .skip(1)
+        .filter_map(|a| a.parse().ok())
+        .collect();
+    let sizes = if sizes.is_empty() {
+        vec![150, 300, 600]
+    } else {
+        sizes
+    };
+    let seed: u64 = std::env::var("SEED")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(7);
+    let summary_only = std::env::var("SUMMARY").is_ok();
+    if !summary_only {
+        println!(
+            "| sketch | n | thickness | noise | closed true/got | Hausdorff / r | coverage (r) |"
+        );
+        println!("|---|---|---|---|---|---|---|");
+    }
+    let (mut rows, mut refused, mut within, mut covered, mut topology) = (0, 0, 0, 0, 0);
+    let mut hausdorff = Vec::new();
+    for sketch in Sketch::ALL {
+        let length = sketch_length(sketch);
+        for &n in &sizes {
+            for share in [0.02, 0.05, 0.10] {
+                let r = 0.5 * share * length;
+                for (label, noise) in [
+                    ("band", OutlineNoise::Band { half_width: r }),
+                    ("gauss", OutlineNoise::Gaussian { sigma: r / 2.0 }),
+                ] {
+                    let p = SketchParams::default()
+                        .with_points(n)
+                        .with_seed(seed)
+                        .with_noise(noise);
+                    let head = format!("| {sketch} | {n} | {:.0} % | {label} |", share * 100.0);
+                    let s = match sketch2(sketch, &p) {
+                        Ok(s) => s,
+                        Err(e) => {
+                            if !summary_only {
+                                println!("{head} not generated: {e} | | |");
+                            }
+                            continue;
+                        }
+                    };
+                    rows += 1;
+                    let mut rp = ReconstructParams::default();
+                    if let Some(r) = std::env::var("RHO0").ok().and_then(|s| s.parse().ok()) {
+                        rp.thin.rho0 = r;
+                    }
+                    if let Some(f) = std::env::var("HMAXF")
+                        .ok()
+                        .and_then(|s| s.parse::<f64>().ok())
+                    {
+                        let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+                        for p in &s.synthetic.points {
+                            for d in 0..2 {
+                                lo[d] = lo[d].min(p[d]);
+                                hi[d] = hi[d].max(p[d]);
+                            }
+                        }
+                        rp.thin.h_max =
+                            Some(f * ((hi[0] - lo[0]).powi(2) + (hi[1] - lo[1]).powi(2)).sqrt());
+                    }
+                    match reconstruct(&s.synthetic.points, &rp) {
+                        Err(e) => {
+                            refused += 1;
+                            hausdorff.push(f64::INFINITY);
+                            if !summary_only {
+                                println!(
+                                    "{head} refused: {} | | |",
+                                    e.to_string().replace('|', "/")
+                                );
+                            }
+                        }
+                        Ok(rec) => {
+                            let c = compare_polylines(
+                                &rec.curve.samples,
+                                rec.curve.closed,
+                                &s.synthetic.centre,
+                                s.synthetic.closed,
+                                r,
+                            );
+                            let h = c.hausdorff / r;
+                            hausdorff.push(h);
+                            within += usize::from(h <= 1.5);
+                            covered += usize::from(c.coverage >= 0.95);
+                            topology += usize::from(rec.curve.closed == s.synthetic.closed);
+                            if !summary_only {
+                                println!(
+                                    "{head} {}/{} | {h:.2} | {:.3} |",
+                                    s.synthetic.closed, rec.curve.closed, c.coverage
+                                );
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+    hausdorff.sort_by(f64::total_cmp);
+    let median = hausdorff
+        .get(hausdorff.len() / 2)
+        .copied()
+        .unwrap_or(f64::NAN);
+    println!();
+    println!(
+        "{rows} clouds: {refused} refused, Hausdorff ≤ 1.5 r on {within}, coverage ≥ 95 % on {covered}, open/closed right on {topology}, median Hausdorff {median:.2} r"
+    );
+}
