@@ -59,6 +59,8 @@ fn pipeline_params(a: &PipelineArgs) -> Result<ReconstructParams> {
     }
     if let Some(x) = a.rho0 {
         thin.rho0 = x;
+        // A given ρ₀ is used as given: no second attempt for very thick curves.
+        thin.thick_retry = false;
     }
     if let Some(x) = a.h_max {
         thin.h_max = Some(x);
@@ -277,6 +279,7 @@ mod tests {
         want.thin.h0 = Some(0.5);
         want.thin.eps_h = Some(0.125);
         want.thin.rho0 = 0.8;
+        want.thin.thick_retry = false; // a given ρ₀ is used as given
         want.thin.h_max = Some(9.0);
         want.thin.adaptive = false;
         want.thin.neighbourhood = "ball".parse().unwrap();
@@ -337,6 +340,7 @@ mod tests {
         want.min_part = 40;
         want.reconstruct.thin.h0 = Some(0.5);
         want.reconstruct.thin.rho0 = 0.8;
+        want.reconstruct.thin.thick_retry = false;
         want.reconstruct.seed = 3;
         want.reconstruct.outliers.enabled = false;
         want.reconstruct.degree = 3;

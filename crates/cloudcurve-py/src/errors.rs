@@ -381,6 +381,16 @@ fn not_curve_like(py: Python<'_>, message: String, n: &NotCurveLike) -> PyErr {
                 v.setattr("h", *h)
             })
         }
+        NotCurveLike::TooThick {
+            width,
+            length,
+            rho0,
+        } => raise::<NotCurveLikeError>(py, message, Base::detailed(kind, "too_thick"), |v| {
+            v.setattr("options", options)?;
+            v.setattr("width", *width)?;
+            v.setattr("length", *length)?;
+            v.setattr("rho0", *rho0)
+        }),
         _ => raise::<NotCurveLikeError>(py, message, Base::detailed(kind, "other"), |v| {
             v.setattr("options", options)
         }),

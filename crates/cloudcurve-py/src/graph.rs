@@ -298,14 +298,14 @@ fn run<const D: usize>(
 #[pyfunction]
 #[pyo3(
     signature = (
-        points, *, h0 = None, eps_h = None, rho0 = 0.7, h_max = None, fixed_h = false,
+        points, *, h0 = None, eps_h = None, rho0 = None, h_max = None, fixed_h = false,
         neighbourhood = "emst".to_string(), weight = "cubic".to_string(), tolerance = None,
         passes = 2, min_neighbours = 12, max_neighbours = 3000, work_points = 10000, h = None,
         degree = 2, control_points = None, fit_tolerance = None, samples = 1000,
         seed = 0, keep_outliers = false, outlier_k = 8, outlier_factor = 4.0,
         outlier_local_factor = 4.0, max_turn = 40.0, spur_factor = 3.0, min_part = 16
     ),
-    text_signature = "(points, *, h0=None, eps_h=None, rho0=0.7, h_max=None, fixed_h=False, \
+    text_signature = "(points, *, h0=None, eps_h=None, rho0=None, h_max=None, fixed_h=False, \
         neighbourhood='emst', weight='cubic', tolerance=None, passes=2, min_neighbours=12, \
         max_neighbours=3000, work_points=10000, h=None, degree=2, control_points=None, \
         fit_tolerance=None, samples=1000, seed=0, keep_outliers=False, outlier_k=8, \
@@ -317,7 +317,7 @@ pub fn graph(
     points: &Bound<'_, PyAny>,
     h0: Option<f64>,
     eps_h: Option<f64>,
-    rho0: f64,
+    rho0: Option<f64>,
     h_max: Option<f64>,
     fixed_h: bool,
     neighbourhood: String,

@@ -286,7 +286,7 @@ impl PyReconstruction {
 pub(crate) fn params_from_keywords(
     h0: Option<f64>,
     eps_h: Option<f64>,
-    rho0: f64,
+    rho0: Option<f64>,
     h_max: Option<f64>,
     fixed_h: bool,
     neighbourhood: &str,
@@ -309,7 +309,8 @@ pub(crate) fn params_from_keywords(
     let thin = ThinParams::default()
         .with_h0(h0)
         .with_eps_h(eps_h)
-        .with_rho0(rho0)
+        .with_rho0(rho0.unwrap_or(ThinParams::default().rho0))
+        .with_thick_retry(rho0.is_none())
         .with_h_max(h_max)
         .with_adaptive(!fixed_h)
         .with_neighbourhood(neighbourhood.parse().map_err(|reason: String| {
@@ -370,8 +371,10 @@ fn run<const D: usize>(
 ///     Algorithm 2).
 /// eps_h : float, optional
 ///     Increment ``ε_h`` of ``H`` in Algorithm 2 (default ``H₀ / 4``).
-/// rho0 : float
-///     Correlation threshold ``ρ₀`` in (0, 1): ``H`` grows while ``ρ < ρ₀``.
+/// rho0 : float, optional
+///     Correlation threshold ``ρ₀`` in (0, 1): ``H`` grows while ``ρ < ρ₀``. Default 0.7,
+///     with a second attempt at 0.5 for a very thick curve that most points see no
+///     elongated neighbourhood of at 0.7 (not made when ``rho0`` or ``h_max`` is given).
 /// h_max : float, optional
 ///     Largest ``H`` (default 0.2 × the bounding-box diagonal).
 /// fixed_h : bool
@@ -450,14 +453,14 @@ fn run<const D: usize>(
 #[pyfunction]
 #[pyo3(
     signature = (
-        points, *, h0 = None, eps_h = None, rho0 = 0.7, h_max = None, fixed_h = false,
+        points, *, h0 = None, eps_h = None, rho0 = None, h_max = None, fixed_h = false,
         neighbourhood = "emst".to_string(), weight = "cubic".to_string(), tolerance = None,
         passes = 2, min_neighbours = 12, max_neighbours = 3000, work_points = 10000, h = None,
         degree = 2, control_points = None, fit_tolerance = None, closed = None, samples = 1000,
         seed = 0, component = None, keep_outliers = false, outlier_k = 8, outlier_factor = 4.0,
         outlier_local_factor = 4.0, corners = true, corner_angle = 30.0
     ),
-    text_signature = "(points, *, h0=None, eps_h=None, rho0=0.7, h_max=None, fixed_h=False, \
+    text_signature = "(points, *, h0=None, eps_h=None, rho0=None, h_max=None, fixed_h=False, \
         neighbourhood='emst', weight='cubic', tolerance=None, passes=2, min_neighbours=12, \
         max_neighbours=3000, work_points=10000, h=None, degree=2, control_points=None, \
         fit_tolerance=None, closed=None, samples=1000, seed=0, component=None, \
@@ -469,7 +472,7 @@ pub fn reconstruct(
     points: &Bound<'_, PyAny>,
     h0: Option<f64>,
     eps_h: Option<f64>,
-    rho0: f64,
+    rho0: Option<f64>,
     h_max: Option<f64>,
     fixed_h: bool,
     neighbourhood: String,
@@ -545,7 +548,8 @@ pub fn _reconstruct_defaults<'py>(py: Python<'py>) -> PyResult<Bound<'py, PyAny>
     let v = serde_json::json!({
         "h0": t.h0,
         "eps_h": t.eps_h,
-        "rho0": t.rho0,
+        // `None`: 0.7, with the second attempt for very thick curves.
+        "rho0": serde_json::Value::Null,
         "h_max": t.h_max,
         "fixed_h": !t.adaptive,
         "neighbourhood": t.neighbourhood.name(),

@@ -211,7 +211,8 @@ def test_omitted_keywords_take_the_library_defaults(spiral_rec):
     """The values used when a keyword is left out (the Rust signature's) are the library's."""
     d = cloudcurve._native._reconstruct_defaults()
     p = spiral_rec.params
-    assert p["rho0"] == d["rho0"] and p["adaptive"] is not d["fixed_h"]
+    assert d["rho0"] is None and p["rho0"] == 0.7 and p["thick_retry"] is False
+    assert p["adaptive"] is not d["fixed_h"]
     assert p["neighbourhood"] == d["neighbourhood"] and p["weight"] == d["weight"]
     assert p["max_passes"] == d["passes"] and p["min_neighbours"] == d["min_neighbours"]
     assert p["max_neighbours"] == d["max_neighbours"] and p["degree"] == d["degree"]

@@ -1,12 +1,14 @@
 //! Prints how `reconstruct` does on sparse, noisy sketches (`cloudcurve::generate::sketch`):
 //! the Hausdorff distance to the truth in noise half-widths r, the coverage of the truth
-//! within r, and whether the curve came back open or closed as the truth is.
+//! within r, whether the curve came back open or closed as the truth is, and the corners it
+//! reports (every sketch is smooth: each one is invented).
 //!
 //! ```sh
 //! cargo run --release -p cloudcurve --example sparse_table                 # 150, 300, 600 points
 //! cargo run --release -p cloudcurve --example sparse_table -- 1000         # other sizes
 //! SEED=3 cargo run --release -p cloudcurve --example sparse_table          # another seed
 //! SUMMARY=1 cargo run --release -p cloudcurve --example sparse_table       # the summary only
+//! NO_RETRY=1 cargo run --release -p cloudcurve --example sparse_table      # without the second attempt
 //! ```
 //!
 //! A thickness of k % is a full width of k % of the curve's length: a uniform band of
@@ -32,13 +34,17 @@ fn main() {
         .and_then(|s| s.parse().ok())
         .unwrap_or(7);
     let summary_only = std::env::var("SUMMARY").is_ok();
+    let mut params = ReconstructParams::default();
+    params.thin.thick_retry = std::env::var("NO_RETRY").is_err();
     if !summary_only {
         println!(
             "| sketch | n | thickness | noise | closed true/got | Hausdorff / r | coverage (r) |"
         );
         println!("|---|---|---|---|---|---|---|");
     }
-    let (mut rows, mut refused, mut within, mut covered, mut topology) = (0, 0, 0, 0, 0);
+    let (mut rows, mut refused, mut within, mut covered, mut topology, mut second) =
+        (0, 0, 0, 0, 0, 0);
+    let mut invented = 0;
     let mut hausdorff = Vec::new();
     for sketch in Sketch::ALL {
         let length = sketch_length(sketch);
@@ -58,37 +64,19 @@ fn main() {
                         Ok(s) => s,
                         Err(e) => {
                             if !summary_only {
-                                println!("{head} not generated: {e} | | |");
+                                println!("{head} not generated: {e} | | | | |");
                             }
                             continue;
                         }
                     };
                     rows += 1;
-                    let mut rp = ReconstructParams::default();
-                    if let Some(r) = std::env::var("RHO0").ok().and_then(|s| s.parse().ok()) {
-                        rp.thin.rho0 = r;
-                    }
-                    if let Some(f) = std::env::var("HMAXF")
-                        .ok()
-                        .and_then(|s| s.parse::<f64>().ok())
-                    {
-                        let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
-                        for p in &s.synthetic.points {
-                            for d in 0..2 {
-                                lo[d] = lo[d].min(p[d]);
-                                hi[d] = hi[d].max(p[d]);
-                            }
-                        }
-                        rp.thin.h_max =
-                            Some(f * ((hi[0] - lo[0]).powi(2) + (hi[1] - lo[1]).powi(2)).sqrt());
-                    }
-                    match reconstruct(&s.synthetic.points, &rp) {
+                    match reconstruct(&s.synthetic.points, &params) {
                         Err(e) => {
                             refused += 1;
                             hausdorff.push(f64::INFINITY);
                             if !summary_only {
                                 println!(
-                                    "{head} refused: {} | | |",
+                                    "{head} refused: {} | | | | |",
                                     e.to_string().replace('|', "/")
                                 );
                             }
@@ -106,10 +94,18 @@ fn main() {
                             within += usize::from(h <= 1.5);
                             covered += usize::from(c.coverage >= 0.95);
                             topology += usize::from(rec.curve.closed == s.synthetic.closed);
+                            let retried = rec.cloud.thinning.params.thick_retry;
+                            second += usize::from(retried);
+                            // Every sketch is smooth: any corner is invented.
+                            invented += rec.curve.corners.len();
                             if !summary_only {
                                 println!(
-                                    "{head} {}/{} | {h:.2} | {:.3} |",
-                                    s.synthetic.closed, rec.curve.closed, c.coverage
+                                    "{head} {}/{} | {h:.2} | {:.3} | {} | {} |",
+                                    s.synthetic.closed,
+                                    rec.curve.closed,
+                                    c.coverage,
+                                    if retried { "yes" } else { "" },
+                                    rec.curve.corners.len()
                                 );
                             }
                         }
@@ -125,6 +121,6 @@ fn main() {
         .unwrap_or(f64::NAN);
     println!();
     println!(
-        "{rows} clouds: {refused} refused, Hausdorff ≤ 1.5 r on {within}, coverage ≥ 95 % on {covered}, open/closed right on {topology}, median Hausdorff {median:.2} r"
+        "{rows} clouds: {refused} refused, Hausdorff ≤ 1.5 r on {within}, coverage ≥ 95 % on {covered}, open/closed right on {topology}, median Hausdorff {median:.2} r; {second} through the second attempt for very thick curves; {invented} corners invented"
     );
 }

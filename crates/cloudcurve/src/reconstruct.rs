@@ -852,6 +852,12 @@ pub const CORNER_POINTS: usize = 200_000;
 /// replaces its smooth fit by one in pieces joined at them, and its samples by samples through
 /// them. `points` are the input points in the cloud's frame. Not in the paper.
 ///
+/// Skipped with a fixed number of control points, and after the second attempt for very thick
+/// curves ([`ThinParams::thick_retry`]): a band that thick for its curvature blurs every bend
+/// of a radius up to about three half-thicknesses into something the corner tests cannot tell
+/// from a corner (on the sparse sketches of QUALITY.md 12 corners were invented on the 19
+/// smooth curves of that path, none found where there was one).
+///
 /// # Errors
 /// The fit's errors.
 pub fn keep_corners<const D: usize>(
@@ -861,6 +867,7 @@ pub fn keep_corners<const D: usize>(
     params: &ReconstructParams,
 ) -> Result<()> {
     if params.control_points.is_some()
+        || cloud.thinning.params.thick_retry
         || !crate::corners::any_candidate(
             &curve.ordering.fit_points,
             curve.closed,

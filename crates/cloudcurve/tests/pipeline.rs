@@ -9,3 +9,4 @@ mod invariance;
 mod network;
 mod quality;
 mod refusals;
+mod sparse;

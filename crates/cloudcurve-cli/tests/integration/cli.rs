@@ -607,6 +607,60 @@ fn pipe_writes_the_spine_for_cad_and_several_meshes_at_once() {
     );
 }
 
+/// A ring of 600 points whose thickness is a tenth of its length: reconstructed closed by the
+/// second attempt for very thick curves, which `"parameters"` records; `--rho0 0.7` given
+/// explicitly is used as given, and the cloud is refused naming the option.
+#[test]
+fn a_very_thick_ring_is_reconstructed_unless_rho0_is_given() {
+    let d = Dir::new("thick-ring");
+    let mut text = String::new();
+    let mut state: u64 = 777;
+    let mut uniform = || {
+        state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    };
+    // Uniform by area in the annulus 2 ± 0.63 (a full width of 10 % of the length 4π).
+    let (r0, r1) = (
+        2.0 - 0.2 * std::f64::consts::PI,
+        2.0 + 0.2 * std::f64::consts::PI,
+    );
+    for _ in 0..600 {
+        let r = (r0 * r0 + (r1 * r1 - r0 * r0) * uniform()).sqrt();
+        let a = std::f64::consts::TAU * uniform();
+        text.push_str(&format!("{} {}\n", r * a.cos(), r * a.sin()));
+    }
+    d.write("ring.xyz", &text);
+    let o = cloudcurve(
+        &["reconstruct", "ring.xyz", "-o", "ring.json", "-q"],
+        d.root(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v = d.json("ring.json");
+    assert_eq!(v["parameters"]["thick_retry"], true);
+    assert_eq!(v["parameters"]["rho0"], 0.5);
+    assert_eq!(v["curve"]["periodic"], true);
+    let o = cloudcurve(
+        &[
+            "reconstruct",
+            "ring.xyz",
+            "-o",
+            "given.json",
+            "--rho0",
+            "0.7",
+        ],
+        d.root(),
+    );
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let e = stderr(&o);
+    assert!(
+        e.contains("no elongated neighbourhood") && e.contains("--rho0"),
+        "{e}"
+    );
+    assert!(!d.root().join("given.json").exists());
+}
+
 /// A noisy square of side 6: its four corners are listed in the JSON, marked in the SVG, and
 /// the curve interpolates them; `--no-corners` fits one smooth (periodic) curve instead and
 /// `--corner-angle` out of range is refused by name.

@@ -98,6 +98,9 @@ class NotCurveLikeError(CloudcurveError):
     """The cloud is not one thick curve (``kind == "not_curve_like"``); the subclass says why.
 
     ``options``: the command-line options (keywords with ``_`` for ``-``) that can help.
+    With ``detail == "too_thick"`` (the second attempt for very thick curves found a band
+    ``width`` wide around a curve only ``length`` long, at ``rho0``) the error is this class
+    itself and has those three attributes too.
     """
 
     options: list[str]
@@ -502,7 +505,7 @@ def reconstruct(
     *,
     h0: Optional[float] = None,
     eps_h: Optional[float] = None,
-    rho0: float = 0.7,
+    rho0: Optional[float] = None,
     h_max: Optional[float] = None,
     fixed_h: bool = False,
     neighbourhood: Literal["emst", "ball"] = "emst",
@@ -538,7 +541,7 @@ def graph(
     *,
     h0: Optional[float] = None,
     eps_h: Optional[float] = None,
-    rho0: float = 0.7,
+    rho0: Optional[float] = None,
     h_max: Optional[float] = None,
     fixed_h: bool = False,
     neighbourhood: Literal["emst", "ball"] = "emst",

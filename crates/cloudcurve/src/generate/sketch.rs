@@ -10,10 +10,10 @@
 //! | `arc` | ¾ of a circle of radius 2 | no | 9.42 |
 //! | `s` | two half circles of radius 1.5 joined tangentially | no | 9.42 |
 //! | `sine` | y = 1.2 sin x, x ∈ [−π, π] | no | ≈ 8.9 |
-//! | `fish` | a body and a forked tail, 7.2 long and 3.7 high (a closed uniform quadratic B-spline of 13 control points) | yes | ≈ 20.6 |
+//! | `fish` | a body and a forked tail, 8.7 long and 7.4 high (a closed uniform quadratic B-spline of 15 control points) | yes | ≈ 31.0 |
 //!
 //! Every truth is smooth (tangent-continuous). The noise is an
-//! [`OutlineNoise`](super::outline::OutlineNoise), as for the outlines: a uniform band by area,
+//! [`OutlineNoise`], as for the outlines: a uniform band by area,
 //! or a Gaussian offset from a point uniform by arc length.
 //!
 //! A *thickness* of k % of the length, in the tables of QUALITY.md, is a full width
@@ -134,27 +134,29 @@ impl Sketch {
             Sketch::Arc => 4.0,
             Sketch::S => 3.0,
             Sketch::Sine => 1.6,
-            // The gap across the tail's root.
-            Sketch::Fish => 2.4,
+            // The width of a tail lobe.
+            Sketch::Fish => 1.95,
         }
     }
 }
 
-/// Control polygon of the fish: nose at +x, tail lobes at −x, the fork's notch at x ≈ −3.4.
-const FISH: [[Real; 2]; 13] = [
-    [3.0, 0.0],
-    [2.4, 1.7],
-    [0.0, 2.0],
-    [-1.8, 1.35],
-    [-2.5, 1.1],
-    [-4.3, 2.3],
-    [-3.4, 0.6],
-    [-3.4, -0.6],
-    [-4.3, -2.3],
-    [-2.5, -1.1],
-    [-1.8, -1.35],
-    [0.0, -2.0],
-    [2.4, -1.7],
+/// Control polygon of the fish: nose at +x, tail lobes at −x, the fork's notch at x ≈ −4.6; each lobe about 2 wide.
+const FISH: [[Real; 2]; 15] = [
+    [3.4, 0.0],
+    [3.0, 2.0],
+    [0.5, 2.6],
+    [-1.8, 1.6],
+    [-2.8, 1.3],
+    [-3.8, 3.6],
+    [-6.2, 3.8],
+    [-4.6, 0.6],
+    [-4.6, -0.6],
+    [-6.2, -3.8],
+    [-3.8, -3.6],
+    [-2.8, -1.3],
+    [-1.8, -1.6],
+    [0.5, -2.6],
+    [3.0, -2.0],
 ];
 
 /// The closed uniform quadratic B-spline of `ctrl` at `t ∈ [0, 1]`.

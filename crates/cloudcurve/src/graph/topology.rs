@@ -27,7 +27,13 @@ pub(super) fn run<const D: usize>(
     progress: &dyn crate::progress::Progress,
 ) -> Result<Graph<D>> {
     let started = std::time::Instant::now();
-    let rp = &params.reconstruct;
+    // No second attempt for very thick curves: its guard against filled regions measures one
+    // curve's length, and a network has none.
+    let no_retry = ReconstructParams {
+        thin: params.reconstruct.thin.clone().with_thick_retry(false),
+        ..params.reconstruct.clone()
+    };
+    let rp = &no_retry;
     crate::reconstruct::validate(points, rp)?;
     let (centre, local) = local_frame(points)?;
     let mut cloud = thin_cloud(&local, rp, progress)?;
