@@ -283,7 +283,7 @@ fn ball_searches<const D: usize>(
         .collect()
 }
 
-/// Share of about [`PILOT_POINTS`] points (of the working subset) whose *ball* neighbourhood
+/// Share of about 1,000 points (of the working subset) whose *ball* neighbourhood
 /// (Fig. 5(a)) reaches `ρ ≥ params.rho0` before `h_max`: the guard of the second attempt for
 /// very thick curves ([`ThinParams::thick_retry`]). Unlike a walk along the EMST, which in
 /// uniform noise can follow a chance branch of the tree that looks elongated, a ball sees the
