@@ -215,6 +215,26 @@ def test_noise_is_not_elongated():
     assert f"H = {e.h_max:.4f} (h-max)" in str(e)
 
 
+def blob_2_to_1(seed=0, n=600):
+    """An elongated Gaussian blob: elongated enough for the second attempt, too short for it."""
+    rng = np.random.default_rng(seed)
+    return np.column_stack([2.0 * rng.normal(size=n), rng.normal(size=n)])
+
+
+def test_an_elongated_blob_is_too_thick_after_the_second_attempt():
+    with pytest.raises(NotCurveLikeError) as info:
+        cloudcurve.reconstruct(blob_2_to_1())
+    e = info.value
+    assert type(e) is NotCurveLikeError and e.kind == "not_curve_like" and e.detail == "too_thick"
+    assert e.rho0 == 0.5 and e.width > 0.2 * e.length > 0.0
+    assert f"band {e.width:.4f} wide around a curve only {e.length:.4f} long" in str(e)
+    assert e.options == ["rho0"]
+    check_options(e)
+    # A given rho0 is used as given: no second attempt, the first refusal stands.
+    e = refusal(NotElongatedError, cloudcurve.reconstruct, blob_2_to_1(), rho0=0.7)
+    assert e.rho0 == 0.7
+
+
 def test_separate_parts_fall_apart():
     parts = two_sines()
     e = refusal(FallsApartError, cloudcurve.reconstruct, parts)

@@ -124,7 +124,7 @@ fn a_very_thick_ring_takes_the_second_attempt_and_a_given_rho0_is_kept() {
 /// can be long enough to pass, and one of its sixteen clouds here may.
 #[test]
 fn noise_and_filled_regions_stay_refused() {
-    let mut thick_bars = 0;
+    let (mut thick_bars, mut too_thick) = (0, 0);
     for n in [150, 300, 600, 2000] {
         for seed in 0..4 {
             let mut rng = Rng::new(seed);
@@ -156,9 +156,21 @@ fn noise_and_filled_regions_stay_refused() {
                 .chain([("gaussian blob", blob), ("gaussian blob 2:1", long)])
             {
                 match reconstruct(&pts, &ReconstructParams::default()) {
-                    Err(Error::NotCurveLike(
-                        NotCurveLike::NotElongated { .. } | NotCurveLike::TooThick { .. },
-                    )) => {}
+                    Err(Error::NotCurveLike(NotCurveLike::NotElongated { .. })) => {}
+                    Err(Error::NotCurveLike(why @ NotCurveLike::TooThick { .. })) => {
+                        let NotCurveLike::TooThick {
+                            width,
+                            length,
+                            rho0,
+                        } = why
+                        else {
+                            unreachable!()
+                        };
+                        assert!(width > 0.2 * length && rho0 == 0.5, "{why}");
+                        assert_eq!(why.options(), &["rho0"]);
+                        assert!(why.to_string().contains("--rho0"), "{why}");
+                        too_thick += 1;
+                    }
                     Ok(_) if name == "rectangle 3:1" => thick_bars += 1,
                     other => panic!(
                         "{name} n={n} seed={seed}: expected a refusal, got {:?}",
