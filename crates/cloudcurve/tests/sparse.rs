@@ -184,4 +184,6 @@ fn noise_and_filled_regions_stay_refused() {
         thick_bars <= 1,
         "{thick_bars} filled 3:1 rectangles came back as curves"
     );
+    // The width test of the second attempt is what refuses some of them.
+    assert!(too_thick > 0);
 }
