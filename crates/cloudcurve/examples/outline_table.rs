@@ -16,16 +16,9 @@ use cloudcurve::generate::outline::{outline2, Outline, OutlineNoise, OutlinePara
 use cloudcurve::metrics::{compare_polylines, PolylineIndex};
 use cloudcurve::reconstruct::{reconstruct, ReconstructParams};
 
+mod common;
 fn main() {
-    let sizes: Vec<usize> = std::env::args()
-        .skip(1)
-        .filter_map(|a| a.parse().ok())
-        .collect();
-    let sizes = if sizes.is_empty() {
-        vec![1000, 10_000]
-    } else {
-        sizes
-    };
+    let sizes = common::sizes_from_args(&[1000, 10_000]);
     let seed: u64 = std::env::var("SEED")
         .ok()
         .and_then(|s| s.parse().ok())

@@ -19,16 +19,9 @@ use cloudcurve::generate::sketch::{sketch2, sketch_length, Sketch, SketchParams}
 use cloudcurve::metrics::compare_polylines;
 use cloudcurve::reconstruct::{reconstruct, ReconstructParams};
 
+mod common;
 fn main() {
-    let sizes: Vec<usize> = std::env::args()
-        .skip(1)
-        .filter_map(|a| a.parse().ok())
-        .collect();
-    let sizes = if sizes.is_empty() {
-        vec![150, 300, 600]
-    } else {
-        sizes
-    };
+    let sizes = common::sizes_from_args(&[150, 300, 600]);
     let seed: u64 = std::env::var("SEED")
         .ok()
         .and_then(|s| s.parse().ok())

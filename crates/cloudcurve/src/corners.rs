@@ -192,6 +192,25 @@ fn neighbour(j: usize, m: usize, closed: bool, forward: bool) -> Option<usize> {
     }
 }
 
+/// The fit points after (`forward`) or before `i`, nearest first, each with its arc length
+/// from `i`: at most `m − 1` of them, wrapping round a closed curve (so the last is the point
+/// just on the other side of `i`), stopping at an open curve's end.
+fn along<const D: usize>(
+    pts: &[Point<D>],
+    closed: bool,
+    i: usize,
+    forward: bool,
+) -> impl Iterator<Item = (usize, Real)> + '_ {
+    let m = pts.len();
+    let (mut j, mut s) = (i, 0.0);
+    (1..m).map_while(move |_| {
+        let next = neighbour(j, m, closed, forward)?;
+        s += dist(&pts[j], &pts[next]);
+        j = next;
+        Some((j, s))
+    })
+}
+
 /// The fit points within the window `[gap, reach]` of arc length before (`step = −1`) or
 /// after (`+1`) point `i`, in curve order; empty when an open curve ends first.
 fn window<const D: usize>(
@@ -204,15 +223,7 @@ fn window<const D: usize>(
     out: &mut Vec<Point<D>>,
 ) {
     out.clear();
-    let m = pts.len();
-    let mut s = 0.0;
-    let mut j = i;
-    for _ in 1..m {
-        let Some(next) = neighbour(j, m, closed, forward) else {
-            break;
-        };
-        s += dist(&pts[j], &pts[next]);
-        j = next;
+    for (j, s) in along(pts, closed, i, forward) {
         if j == i || s > reach {
             break;
         }
@@ -267,14 +278,7 @@ fn candidates<const D: usize>(
         let i = c.index;
         let mut beats_all = true;
         for forward in [false, true] {
-            let mut s = 0.0;
-            let mut j = i;
-            for _ in 1..m {
-                let Some(next) = neighbour(j, m, closed, forward) else {
-                    break;
-                };
-                s += dist(&pts[j], &pts[next]);
-                j = next;
+            for (j, s) in along(pts, closed, i, forward) {
                 if j == i || s > reach {
                     break;
                 }
@@ -611,14 +615,7 @@ fn splice<const D: usize>(
     for c in corners {
         drop[c.index] = true;
         for (forward, dir) in [(false, &c.back), (true, &c.ahead)] {
-            let mut j = c.index;
-            let mut s = 0.0;
-            for _ in 1..m {
-                let Some(next) = neighbour(j, m, closed, forward) else {
-                    break;
-                };
-                s += dist(&pts[j], &pts[next]);
-                j = next;
+            for (j, s) in along(pts, closed, c.index, forward) {
                 let v = sub(&pts[j], &c.position);
                 let off = dist(&v, &scale(dir, dot(&v, dir)));
                 // A point behind the corner along its own edge is part of the rounded zone.

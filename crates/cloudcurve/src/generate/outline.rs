@@ -32,7 +32,7 @@ use std::str::FromStr;
 use super::{invalid, Synthetic};
 use crate::error::{Error, Result};
 use crate::metrics::PolylineIndex;
-use crate::point::{add_scaled, dist, lerp, Point, Real};
+use crate::point::{dist, lerp, Point, Real};
 use crate::rng::Rng;
 
 /// A planar outline for [`outline2`] (see the [module docs](self)).
@@ -310,6 +310,93 @@ impl OutlineNoise {
             OutlineNoise::Gaussian { sigma } => 2.0 * sigma,
         }
     }
+
+    /// The largest offset a point is given, as [`Synthetic::max_half_thickness`] reports it:
+    /// `half_width` for a band, `4 sigma` for Gaussian noise (about 0.03 % of offsets exceed
+    /// it).
+    pub fn max_offset(&self) -> Real {
+        match *self {
+            OutlineNoise::Band { half_width } => half_width,
+            OutlineNoise::Gaussian { sigma } => 4.0 * sigma,
+        }
+    }
+}
+
+/// Checks the parameters shared by [`outline2`] and [`super::sketch::sketch2`] and returns the
+/// noise half-width: at least one point, a finite scale and noise > 0, and a half-width at most
+/// `limit` (`limit_text` says what that is, `why` what a wider band would do).
+pub(super) fn check_noise(
+    points: usize,
+    scale: Real,
+    noise: OutlineNoise,
+    limit: Real,
+    limit_text: &str,
+    why: &str,
+) -> Result<Real> {
+    if points == 0 {
+        return Err(invalid("points", points, "must be at least 1"));
+    }
+    if !(scale.is_finite() && scale > 0.0) {
+        return Err(invalid("scale", scale, "must be finite and > 0"));
+    }
+    let (name, value) = match noise {
+        OutlineNoise::Band { half_width } => ("half_width", half_width),
+        OutlineNoise::Gaussian { sigma } => ("sigma", sigma),
+    };
+    if !(value.is_finite() && value > 0.0) {
+        return Err(invalid(name, value, "must be finite and > 0"));
+    }
+    let w = noise.half_width();
+    if w > limit {
+        return Err(invalid(
+            name,
+            value,
+            &format!("the noise half-width {w} is above {limit_text} ({limit}): {why}"),
+        ));
+    }
+    Ok(w)
+}
+
+/// `n` seeded points around the planar curve `centre` (a dense polyline, `closed` or not;
+/// `at(s)` is its point at arc length `s` of `length`), in a shuffled order: uniform by area
+/// within the band, or a Gaussian offset from a point uniform by arc length.
+pub(super) fn noisy_points(
+    centre: &[Point<2>],
+    closed: bool,
+    at: &dyn Fn(Real) -> Point<2>,
+    length: Real,
+    noise: OutlineNoise,
+    n: usize,
+    seed: u64,
+) -> Vec<Point<2>> {
+    let mut rng = Rng::new(seed);
+    let mut points = Vec::with_capacity(n);
+    match noise {
+        OutlineNoise::Band { half_width } => {
+            let index = PolylineIndex::new(centre, closed);
+            let (mut lo, mut hi) = ([Real::INFINITY; 2], [Real::NEG_INFINITY; 2]);
+            for p in centre {
+                for d in 0..2 {
+                    lo[d] = lo[d].min(p[d] - half_width);
+                    hi[d] = hi[d].max(p[d] + half_width);
+                }
+            }
+            while points.len() < n {
+                let q = [rng.range(lo[0], hi[0]), rng.range(lo[1], hi[1])];
+                if index.distance(&q) <= half_width {
+                    points.push(q);
+                }
+            }
+        }
+        OutlineNoise::Gaussian { sigma } => {
+            for _ in 0..n {
+                let p = at(rng.range(0.0, length));
+                points.push([p[0] + sigma * rng.normal(), p[1] + sigma * rng.normal()]);
+            }
+        }
+    }
+    rng.shuffle(&mut points);
+    points
 }
 
 /// Parameters of [`outline2`].
@@ -390,31 +477,14 @@ const TRUTH_STEPS: usize = 4096;
 /// assert_eq!(s.corners.len(), 10);
 /// ```
 pub fn outline2(outline: Outline, params: &OutlineParams) -> Result<OutlineSynthetic> {
-    if params.points == 0 {
-        return Err(invalid("points", params.points, "must be at least 1"));
-    }
-    if !(params.scale.is_finite() && params.scale > 0.0) {
-        return Err(invalid("scale", params.scale, "must be finite and > 0"));
-    }
-    let (name, value) = match params.noise {
-        OutlineNoise::Band { half_width } => ("half_width", half_width),
-        OutlineNoise::Gaussian { sigma } => ("sigma", sigma),
-    };
-    if !(value.is_finite() && value > 0.0) {
-        return Err(invalid(name, value, "must be finite and > 0"));
-    }
-    let w = params.noise.half_width();
-    let limit = FEATURE_SHARE * outline.feature() * params.scale;
-    if w > limit {
-        return Err(invalid(
-            name,
-            value,
-            &format!(
-                "the noise half-width {w} is above {FEATURE_SHARE} of the outline's smallest \
-                 feature ({limit}): its bands would merge"
-            ),
-        ));
-    }
+    let w = check_noise(
+        params.points,
+        params.scale,
+        params.noise,
+        FEATURE_SHARE * outline.feature() * params.scale,
+        &format!("{FEATURE_SHARE} of the outline's smallest feature"),
+        "its bands would merge",
+    )?;
     let closed = outline.closed();
     let pieces: Vec<Piece> = outline
         .pieces()
@@ -464,39 +534,16 @@ pub fn outline2(outline: Outline, params: &OutlineParams) -> Result<OutlineSynth
             });
         }
     }
-    let mut rng = Rng::new(params.seed);
-    let mut points = Vec::with_capacity(params.points);
-    match params.noise {
-        OutlineNoise::Band { half_width } => {
-            let index = PolylineIndex::new(&centre, closed);
-            let (mut lo, mut hi) = ([Real::INFINITY; 2], [Real::NEG_INFINITY; 2]);
-            for p in &centre {
-                for d in 0..2 {
-                    lo[d] = lo[d].min(p[d] - half_width);
-                    hi[d] = hi[d].max(p[d] + half_width);
-                }
-            }
-            while points.len() < params.points {
-                let q = [rng.range(lo[0], hi[0]), rng.range(lo[1], hi[1])];
-                if index.distance(&q) <= half_width {
-                    points.push(q);
-                }
-            }
-        }
-        OutlineNoise::Gaussian { sigma } => {
-            for _ in 0..params.points {
-                let s = rng.range(0.0, length);
-                let p = at(s);
-                let off = [sigma * rng.normal(), sigma * rng.normal()];
-                points.push(add_scaled(&p, &off, 1.0));
-            }
-        }
-    }
-    rng.shuffle(&mut points);
-    let max = match params.noise {
-        OutlineNoise::Band { half_width } => half_width,
-        OutlineNoise::Gaussian { sigma } => 4.0 * sigma,
-    };
+    let points = noisy_points(
+        &centre,
+        closed,
+        &at,
+        length,
+        params.noise,
+        params.points,
+        params.seed,
+    );
+    let max = params.noise.max_offset();
     Ok(OutlineSynthetic {
         synthetic: Synthetic {
             name: outline.name().to_string(),

@@ -24,12 +24,10 @@
 use std::fmt;
 use std::str::FromStr;
 
-use super::outline::OutlineNoise;
-use super::{invalid, Synthetic};
+use super::outline::{check_noise, noisy_points, OutlineNoise};
+use super::Synthetic;
 use crate::error::{Error, Result};
-use crate::metrics::PolylineIndex;
 use crate::point::{dist, lerp, Point, Real};
-use crate::rng::Rng;
 
 /// A sparse planar curve for [`sketch2`] (see the [module docs](self)).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -257,10 +255,18 @@ const DENSE_STEPS: usize = 65_536;
 
 /// The length of `sketch` at scale 1 (what the noise is usually set from).
 pub fn sketch_length(sketch: Sketch) -> Real {
-    let dense: Vec<Point<2>> = (0..=DENSE_STEPS)
-        .map(|k| sketch.at(k as Real / DENSE_STEPS as Real))
-        .collect();
+    let dense = dense_polyline(sketch, 1.0);
     dense.windows(2).map(|w| dist(&w[0], &w[1])).sum()
+}
+
+/// `sketch` at [`DENSE_STEPS`] even parameter steps, scaled by `k`.
+fn dense_polyline(sketch: Sketch, k: Real) -> Vec<Point<2>> {
+    (0..=DENSE_STEPS)
+        .map(|i| {
+            let p = sketch.at(i as Real / DENSE_STEPS as Real);
+            [p[0] * k, p[1] * k]
+        })
+        .collect()
 }
 
 /// A seeded cloud around `sketch` (see the [module docs](self)).
@@ -281,39 +287,17 @@ pub fn sketch_length(sketch: Sketch) -> Real {
 /// assert!(s.synthetic.closed);
 /// ```
 pub fn sketch2(sketch: Sketch, params: &SketchParams) -> Result<SketchSynthetic> {
-    if params.points == 0 {
-        return Err(invalid("points", params.points, "must be at least 1"));
-    }
-    if !(params.scale.is_finite() && params.scale > 0.0) {
-        return Err(invalid("scale", params.scale, "must be finite and > 0"));
-    }
-    let (name, value) = match params.noise {
-        OutlineNoise::Band { half_width } => ("half_width", half_width),
-        OutlineNoise::Gaussian { sigma } => ("sigma", sigma),
-    };
-    if !(value.is_finite() && value > 0.0) {
-        return Err(invalid(name, value, "must be finite and > 0"));
-    }
-    let w = params.noise.half_width();
-    let limit = FEATURE_SHARE * sketch.feature() * params.scale;
-    if w > limit {
-        return Err(invalid(
-            name,
-            value,
-            &format!(
-                "the noise half-width {w} is above {FEATURE_SHARE} of the sketch's narrowest \
-                 feature ({limit}): its band would fold over itself"
-            ),
-        ));
-    }
+    let w = check_noise(
+        params.points,
+        params.scale,
+        params.noise,
+        FEATURE_SHARE * sketch.feature() * params.scale,
+        &format!("{FEATURE_SHARE} of the sketch's narrowest feature"),
+        "its band would fold over itself",
+    )?;
     let closed = sketch.closed();
     let k = params.scale;
-    let dense: Vec<Point<2>> = (0..=DENSE_STEPS)
-        .map(|i| {
-            let p = sketch.at(i as Real / DENSE_STEPS as Real);
-            [p[0] * k, p[1] * k]
-        })
-        .collect();
+    let dense = dense_polyline(sketch, k);
     let mut cumulative = Vec::with_capacity(dense.len());
     let mut s = 0.0;
     cumulative.push(0.0);
@@ -336,37 +320,16 @@ pub fn sketch2(sketch: Sketch, params: &SketchParams) -> Result<SketchSynthetic>
     let centre: Vec<Point<2>> = (0..count)
         .map(|i| at(length * i as Real / steps as Real))
         .collect();
-    let mut rng = Rng::new(params.seed);
-    let mut points = Vec::with_capacity(params.points);
-    match params.noise {
-        OutlineNoise::Band { half_width } => {
-            let index = PolylineIndex::new(&centre, closed);
-            let (mut lo, mut hi) = ([Real::INFINITY; 2], [Real::NEG_INFINITY; 2]);
-            for p in &centre {
-                for d in 0..2 {
-                    lo[d] = lo[d].min(p[d] - half_width);
-                    hi[d] = hi[d].max(p[d] + half_width);
-                }
-            }
-            while points.len() < params.points {
-                let q = [rng.range(lo[0], hi[0]), rng.range(lo[1], hi[1])];
-                if index.distance(&q) <= half_width {
-                    points.push(q);
-                }
-            }
-        }
-        OutlineNoise::Gaussian { sigma } => {
-            for _ in 0..params.points {
-                let p = at(rng.range(0.0, length));
-                points.push([p[0] + sigma * rng.normal(), p[1] + sigma * rng.normal()]);
-            }
-        }
-    }
-    rng.shuffle(&mut points);
-    let max = match params.noise {
-        OutlineNoise::Band { half_width } => half_width,
-        OutlineNoise::Gaussian { sigma } => 4.0 * sigma,
-    };
+    let points = noisy_points(
+        &centre,
+        closed,
+        &at,
+        length,
+        params.noise,
+        params.points,
+        params.seed,
+    );
+    let max = params.noise.max_offset();
     Ok(SketchSynthetic {
         synthetic: Synthetic {
             name: sketch.name().to_string(),
@@ -384,6 +347,7 @@ pub fn sketch2(sketch: Sketch, params: &SketchParams) -> Result<SketchSynthetic>
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::metrics::PolylineIndex;
 
     #[test]
     fn lengths_closure_and_truth_are_the_documented_ones() {
