@@ -128,7 +128,7 @@ fn run_d<const D: usize>(job: &SingleJob, pts: Vec<Point<D>>, read: Cost) -> Res
     let rec = rec.context("reconstruct")?;
     let peak_rss_reconstruct = peak_rss_bytes();
     let (written, write) = timed(|| -> Result<()> {
-        let json = result_json::to_json(&rec, false);
+        let json = result_json::to_json(&rec, Default::default());
         let mut text = serde_json::to_string_pretty(&json)?;
         text.push('\n');
         write_atomic(&job.output, |w| w.write_all(text.as_bytes()))?;

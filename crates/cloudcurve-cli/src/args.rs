@@ -164,6 +164,11 @@ pub struct ReconstructArgs {
     )]
     pub corner_angle: Option<f64>,
 
+    /// Also write the arrays with one entry per kept input point: `thin_points` (where each
+    /// point moved to) and `thin_indices` (which input point each is). Left out by default:
+    /// at 10⁶ points they are most of a 65 MB document.
+    #[arg(long)]
+    pub per_point: bool,
     /// Add per-stage wall times to the JSON (makes the output differ between runs).
     #[arg(long)]
     pub timings: bool,
@@ -299,6 +304,10 @@ pub struct GraphArgs {
     /// not curves.
     #[arg(long, value_name = "N", help_heading = "Network")]
     pub min_part: Option<usize>,
+    /// Also write the arrays with one entry per input point: each curve's `point_indices`
+    /// (the input points assigned to it) and `diagnostics.noise_indices`. Left out by default.
+    #[arg(long)]
+    pub per_point: bool,
     /// Add the wall time of the reconstruction to the JSON (makes the output differ between
     /// runs).
     #[arg(long)]
@@ -388,6 +397,11 @@ pub struct PipeArgs {
     /// Vertices per cross-section of the mesh.
     #[arg(long)]
     pub segments: Option<usize>,
+    /// Also write the arrays with one entry per kept input point: `thin_points` (where each
+    /// point moved to) and `thin_indices` (which input point each is). Left out by default:
+    /// at 10⁶ points they are most of a 65 MB document.
+    #[arg(long)]
+    pub per_point: bool,
     /// Add per-stage wall times to the JSON (makes the output differ between runs).
     #[arg(long)]
     pub timings: bool,

@@ -8,6 +8,7 @@
 //!     ├── TooFewPointsError          stage, needed, got
 //!     ├── InvalidParameterError      parameter, value, reason
 //!     ├── DegenerateError            points
+//!     ├── PrecisionError             extent, min, max | magnitude, resolution, spacing
 //!     ├── NotCurveLikeError          options
 //!     │   ├── NotElongatedError      share, rho0, h_max
 //!     │   ├── FallsApartError        sizes, link
@@ -39,6 +40,7 @@ of its subclasses, which carry the error's measured values as attributes:\n\n\
 - :class:`TooFewPointsError` (``\"too_few_points\"``)\n\
 - :class:`InvalidParameterError` (``\"invalid_parameter\"``)\n\
 - :class:`DegenerateError` (``\"degenerate\"``)\n\
+- :class:`PrecisionError` (``\"precision\"``)\n\
 - :class:`NotCurveLikeError` (``\"not_curve_like\"``), with :class:`NotElongatedError`, \
 :class:`FallsApartError`, :class:`WalkIncompleteError` and :class:`TooFewOrderedError`\n\
 - :class:`NotAPipeError` (``\"not_a_pipe\"``)\n\
@@ -47,13 +49,13 @@ of its subclasses, which carry the error's measured values as attributes:\n\n\
 (after ``cloudcurve: error:`` and, for errors about the input points, the file name).\n\n\
 Attributes\n----------\n\
 kind : str or None\n    What went wrong: ``\"non_finite\"``, ``\"too_few_points\"``, \
-``\"invalid_parameter\"``, ``\"degenerate\"``, ``\"not_curve_like\"``, ``\"not_a_pipe\"``, \
+``\"invalid_parameter\"``, ``\"degenerate\"``, ``\"precision\"``, ``\"not_curve_like\"``, ``\"not_a_pipe\"``, \
 ``\"fit\"``, ``\"read\"``, ``\"write\"`` or ``\"other\"`` (``None`` when raised from Python \
 without one).\n\
 detail : str or None\n    A finer kind: for ``not_curve_like`` the test that failed \
 (``\"not_elongated\"``, ``\"falls_apart\"``, ``\"walk_incomplete\"``, ``\"too_few_ordered\"``), \
-for ``fit`` the failure (``\"overflow\"``, ``\"singular\"``, ``\"no_count_tried\"``); ``None`` \
-for the other kinds.\n\
+for ``fit`` the failure (``\"overflow\"``, ``\"singular\"``, ``\"no_count_tried\"``), for \
+``precision`` ``\"scale\"`` or ``\"resolution\"``; ``None`` for the other kinds.\n\
 parameter : str or None\n    For ``invalid_parameter``: the parameter as the command line \
 spells it (``\"rho0\"``, ``\"eps-h\"``, ``\"min-neighbours\"``; the keyword argument is the \
 same name with ``_`` for ``-``).\n\
@@ -102,6 +104,26 @@ create_exception!(
     "The cloud has no extent: all its points coincide (``kind == \"degenerate\"``).\n\n\
 Attributes\n----------\n\
 points : int\n    Number of points."
+);
+
+create_exception!(
+    cloudcurve,
+    PrecisionError,
+    CloudcurveError,
+    "Double precision cannot hold the cloud's shape (``kind == \"precision\"``). With \
+``detail == \"scale\"`` its extent is outside the range computed in (``extent``, ``min``, \
+``max``; the other attributes ``None``): rescale the coordinates. With \
+``detail == \"resolution\"`` its coordinates are so large that the steps between doubles \
+there (``resolution``, at ``magnitude``) exceed 1/8 of the points' median ``spacing`` (the \
+other attributes ``None``): subtract an offset near the cloud before writing the file.\n\n\
+Attributes\n----------\n\
+extent : float or None\n    The cloud's robust extent (``detail == \"scale\"``).\n\
+min : float or None\n    The smallest extent computed in.\n\
+max : float or None\n    The largest extent computed in.\n\
+magnitude : float or None\n    The cloud's largest coordinate (``detail == \"resolution\"``).\n\
+resolution : float or None\n    The step between doubles at ``magnitude``.\n\
+spacing : float or None\n    The points' median nearest-neighbour spacing (0 when most \
+coincide)."
 );
 
 create_exception!(
@@ -283,6 +305,44 @@ pub fn library_error(py: Python<'_>, e: Error) -> PyErr {
                 v.setattr("points", *points)
             })
         }
+        Error::Scale { extent, min, max } => raise::<PrecisionError>(
+            py,
+            message,
+            Base {
+                detail: Some("scale"),
+                ..Base::kind("precision")
+            },
+            |v| {
+                v.setattr("extent", *extent)?;
+                v.setattr("min", *min)?;
+                v.setattr("max", *max)?;
+                for a in ["magnitude", "resolution", "spacing"] {
+                    v.setattr(a, py.None())?;
+                }
+                Ok(())
+            },
+        ),
+        Error::Precision {
+            magnitude,
+            resolution,
+            spacing,
+        } => raise::<PrecisionError>(
+            py,
+            message,
+            Base {
+                detail: Some("resolution"),
+                ..Base::kind("precision")
+            },
+            |v| {
+                v.setattr("magnitude", *magnitude)?;
+                v.setattr("resolution", *resolution)?;
+                v.setattr("spacing", *spacing)?;
+                for a in ["extent", "min", "max"] {
+                    v.setattr(a, py.None())?;
+                }
+                Ok(())
+            },
+        ),
         Error::NotCurveLike(n) => not_curve_like(py, message, n),
         Error::NotAPipe {
             criterion,
@@ -391,6 +451,18 @@ fn not_curve_like(py: Python<'_>, message: String, n: &NotCurveLike) -> PyErr {
             v.setattr("length", *length)?;
             v.setattr("rho0", *rho0)
         }),
+        NotCurveLike::Unsupported {
+            points_near,
+            distance,
+            curve_covered,
+            reach,
+        } => raise::<NotCurveLikeError>(py, message, Base::detailed(kind, "unsupported"), |v| {
+            v.setattr("options", options)?;
+            v.setattr("points_near", *points_near)?;
+            v.setattr("distance", *distance)?;
+            v.setattr("curve_covered", *curve_covered)?;
+            v.setattr("reach", *reach)
+        }),
         _ => raise::<NotCurveLikeError>(py, message, Base::detailed(kind, "other"), |v| {
             v.setattr("options", options)
         }),
@@ -433,7 +505,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
         base.setattr(attr, py.None())?;
     }
     m.add("CloudcurveError", base)?;
-    let subclasses: [(Bound<'_, PyType>, &str, Option<&str>); 11] = [
+    let subclasses: [(Bound<'_, PyType>, &str, Option<&str>); 12] = [
         (py.get_type::<NonFiniteError>(), "non_finite", None),
         (py.get_type::<TooFewPointsError>(), "too_few_points", None),
         (
@@ -442,6 +514,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
             None,
         ),
         (py.get_type::<DegenerateError>(), "degenerate", None),
+        (py.get_type::<PrecisionError>(), "precision", None),
         (py.get_type::<NotCurveLikeError>(), "not_curve_like", None),
         (
             py.get_type::<NotElongatedError>(),

@@ -74,9 +74,9 @@ fn end_name(e: CurveEnd) -> &'static str {
 }
 
 /// The network document as the command line writes it (pretty, trailing newline).
-fn json_text<const D: usize>(g: &Graph<D>, p: &GraphParams) -> PyResult<String> {
+fn json_text<const D: usize>(g: &Graph<D>, p: &GraphParams, per_point: bool) -> PyResult<String> {
     let mut out = Vec::new();
-    graph_json::write_json(g, p, None, &mut out)
+    graph_json::write_json(g, p, None, per_point, &mut out)
         .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
     String::from_utf8(out).map_err(|e| PyRuntimeError::new_err(e.to_string()))
 }
@@ -174,8 +174,15 @@ impl PyGraph {
 
     /// The ``cloudcurve-graph`` JSON document, byte for byte what ``cloudcurve graph`` writes
     /// for the same points and parameters (pretty-printed, with a trailing newline).
-    fn to_json(&self) -> PyResult<String> {
-        with_graph!(&*self.graph, g, p => json_text(g, p))
+    ///
+    /// Parameters
+    /// ----------
+    /// per_point : bool
+    ///     Add each curve's ``"point_indices"`` and ``diagnostics["noise_indices"]``, the
+    ///     arrays with one entry per input point (as ``--per-point`` does).
+    #[pyo3(signature = (per_point = false))]
+    fn to_json(&self, per_point: bool) -> PyResult<String> {
+        with_graph!(&*self.graph, g, p => json_text(g, p, per_point))
     }
 
     /// A one-line summary: dimension, curves, parts and nodes.

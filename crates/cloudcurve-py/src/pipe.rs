@@ -30,7 +30,7 @@ impl PyPipe {
     /// The part `key` of the result document.
     fn part<'py>(&self, py: Python<'py>, key: &str) -> PyResult<Bound<'py, PyAny>> {
         let summary = self.summary.get_or_init(|| {
-            let mut doc = pipe_json::to_json(&self.pipe, false);
+            let mut doc = pipe_json::to_json(&self.pipe, Default::default());
             let mut keep = serde_json::Map::new();
             for k in ["radius", "surface_error", "parameters", "diagnostics"] {
                 if let Some(v) = doc.get_mut(k) {
@@ -208,10 +208,15 @@ impl PyPipe {
     /// ----------
     /// timings : bool
     ///     Add ``"timings_ms"`` (the output then differs between runs).
-    #[pyo3(signature = (timings = false))]
-    fn to_json(&self, timings: bool) -> PyResult<String> {
+    /// per_point : bool
+    ///     Add ``"thin_points"`` and ``"thin_indices"`` (as ``--per-point`` does).
+    #[pyo3(signature = (timings = false, per_point = false))]
+    fn to_json(&self, timings: bool, per_point: bool) -> PyResult<String> {
+        let opts = cloudcurve::io::result_json::JsonOptions::default()
+            .with_timings(timings)
+            .with_per_point(per_point);
         let mut out = Vec::new();
-        pipe_json::write_json(&self.pipe, timings, &mut out)
+        pipe_json::write_json(&self.pipe, opts, &mut out)
             .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
         String::from_utf8(out).map_err(|e| PyRuntimeError::new_err(e.to_string()))
     }

@@ -86,9 +86,12 @@ fn dim_of<const D: usize>(_: &Reconstruction<D>) -> usize {
 }
 
 /// The result document as the command line writes it (pretty, trailing newline).
-fn json_text<const D: usize>(rec: &Reconstruction<D>, timings: bool) -> PyResult<String> {
+fn json_text<const D: usize>(
+    rec: &Reconstruction<D>,
+    opts: result_json::JsonOptions,
+) -> PyResult<String> {
     let mut out = Vec::new();
-    result_json::write_json(rec, timings, &mut out)
+    result_json::write_json(rec, opts, &mut out)
         .map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
     String::from_utf8(out).map_err(|e| PyRuntimeError::new_err(e.to_string()))
 }
@@ -261,9 +264,16 @@ impl PyReconstruction {
     /// ----------
     /// timings : bool
     ///     Add ``"timings_ms"`` (as ``--timings`` does; the output then differs between runs).
-    #[pyo3(signature = (timings = false))]
-    fn to_json(&self, timings: bool) -> PyResult<String> {
-        with_rec!(&self.rec, r => json_text(r, timings))
+    /// per_point : bool
+    ///     Add ``"thin_points"`` and ``"thin_indices"``, the arrays with one entry per kept
+    ///     input point (as ``--per-point`` does; the properties of the same names hold them
+    ///     either way).
+    #[pyo3(signature = (timings = false, per_point = false))]
+    fn to_json(&self, timings: bool, per_point: bool) -> PyResult<String> {
+        let opts = result_json::JsonOptions::default()
+            .with_timings(timings)
+            .with_per_point(per_point);
+        with_rec!(&self.rec, r => json_text(r, opts))
     }
 
     /// A one-line summary: dimension, open/closed, points, degree, control points.

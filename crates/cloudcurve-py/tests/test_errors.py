@@ -21,6 +21,7 @@ from cloudcurve import (
     NotAPipeError,
     NotCurveLikeError,
     NotElongatedError,
+    PrecisionError,
     TooFewOrderedError,
     TooFewPointsError,
     WalkIncompleteError,
@@ -50,6 +51,7 @@ HIERARCHY = {
     TooFewPointsError: (CloudcurveError, "too_few_points", None),
     InvalidParameterError: (CloudcurveError, "invalid_parameter", None),
     DegenerateError: (CloudcurveError, "degenerate", None),
+    PrecisionError: (CloudcurveError, "precision", None),
     NotCurveLikeError: (CloudcurveError, "not_curve_like", None),
     NotElongatedError: (NotCurveLikeError, "not_curve_like", "not_elongated"),
     FallsApartError: (NotCurveLikeError, "not_curve_like", "falls_apart"),
@@ -88,7 +90,8 @@ def refusal(cls, call, *args, **kwargs):
     assert type(e) is cls, (type(e), str(e))
     _, kind, detail = HIERARCHY[cls]
     assert e.kind == kind
-    if detail is not None or kind != "fit":  # a FitError's detail says how the fit failed
+    # A FitError's detail says how the fit failed, a PrecisionError's which limit.
+    if detail is not None or kind not in ("fit", "precision"):
         assert e.detail == detail
     return e
 
@@ -143,6 +146,19 @@ def test_too_few_and_coincident_points():
     assert str(e) == "reconstruction needs at least 3 points, got 0" and e.got == 0
     e = refusal(DegenerateError, cloudcurve.reconstruct, np.ones((10, 2)))
     assert str(e) == "the cloud has no extent: all 10 points coincide" and e.points == 10
+
+
+def test_scales_and_offsets_double_precision_cannot_hold(points):
+    e = refusal(PrecisionError, cloudcurve.reconstruct, points * 1e-200)
+    assert e.detail == "scale" and e.max == 1e50 and e.min == 1e-50
+    assert 1e-201 < e.extent < 1e-198 and e.magnitude is None
+    assert "multiply the coordinates by 1e" in str(e)
+    e = refusal(PrecisionError, cloudcurve.reconstruct, points * 1e200)
+    assert e.detail == "scale" and e.extent > 1e199
+    e = refusal(PrecisionError, cloudcurve.reconstruct, points + 1e15)
+    assert e.detail == "resolution" and e.resolution == 0.125 and e.extent is None
+    assert "store the coordinates relative to a nearby origin" in str(e)
+    assert cloudcurve.reconstruct(points * 1e-30).curve.closed is False
 
 
 @pytest.mark.parametrize(
@@ -261,13 +277,12 @@ def test_a_crossing_walk_is_incomplete():
     assert e.options == []
 
 
-def test_a_fit_that_overflows():
+def test_an_arc_too_large_to_fit_is_refused_for_its_scale_first():
     # An arc scaled to 1e155: its coordinates are finite, the squares of its extent are not.
+    # The fit would overflow (FitError, detail "overflow"); the working frame refuses it first.
     arc = cloudcurve.generate("arc", 600, 3).points * 1e155
-    e = refusal(FitError, cloudcurve.reconstruct, arc, fixed_h=True, h0=1e155)
-    assert e.detail == "overflow" and math.isinf(e.radius)
-    assert str(e) == "curve fit failed: the points spread too far to measure (radius inf)"
-    assert (e.periodic, e.control_points, e.degree, e.points) == (None, None, None, None)
+    e = refusal(PrecisionError, cloudcurve.reconstruct, arc, fixed_h=True, h0=1e155)
+    assert e.detail == "scale" and e.extent > 1e155 and e.max == 1e50
 
 
 def test_surfaces_that_are_not_pipes():

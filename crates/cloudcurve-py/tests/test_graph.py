@@ -65,9 +65,12 @@ def test_each_curve_is_what_reconstruct_gives_for_its_part(two):
 
 def test_json_params_and_diagnostics(two):
     _, g = two
-    doc = json.loads(g.to_json())
+    doc = json.loads(g.to_json(per_point=True))
     assert doc["format"] == "cloudcurve-graph" and doc["version"] == cloudcurve.GRAPH_VERSION == 1
     assert doc["parameters"] == g.params and doc["diagnostics"] == g.diagnostics
+    small = json.loads(g.to_json())
+    assert "noise_indices" not in small["diagnostics"]
+    assert all("point_indices" not in c for c in small["curves"])
     assert len(doc["curves"]) == 2 and len(doc["nodes"]) == 4
     for c, d in zip(g.curves, doc["curves"]):
         np.testing.assert_array_equal(np.array(d["samples"]), c.samples)

@@ -44,8 +44,11 @@ def check_indices(points, rec, reach):
     start = rec.diagnostics["ordering"]["start"]
     assert start in set(thin_idx.tolist()), "the ordering starts at a point that was not thinned"
 
-    doc = json.loads(rec.to_json())
+    doc = json.loads(rec.to_json(per_point=True))
     assert doc["thin_indices"] == thin_idx.tolist()
+    small = json.loads(rec.to_json())
+    assert "thin_indices" not in small and "thin_points" not in small
+    assert small["ordered_indices"] == ordered_idx.tolist()
     assert doc["ordered_indices"] == ordered_idx.tolist()
     assert doc["diagnostics"]["outliers"]["rejected_indices"] == outliers.tolist()
 

@@ -67,7 +67,7 @@ fn row<const D: usize>(
     };
     let secs = t.elapsed().as_secs_f64();
     dump(&syn.name, n, thick, "json", |b| {
-        cloudcurve::io::result_json::write_json(&rec, false, b).unwrap()
+        cloudcurve::io::result_json::write_json(&rec, Default::default(), b).unwrap()
     });
     let c = compare_polylines(&rec.curve.samples, rec.curve.closed, truth, syn.closed, r);
     println!(

@@ -44,6 +44,36 @@ pub enum Error {
         /// Number of points.
         points: usize,
     },
+    /// The cloud's extent is outside the range double precision computes in
+    /// ([`crate::frame::MIN_EXTENT`]…[`crate::frame::MAX_EXTENT`]): squared distances and
+    /// their squares would underflow or overflow.
+    #[error(
+        "the cloud's extent {extent:.3e} is outside the range {min:e} to {max:e} that \
+         double-precision sums of squared distances hold; multiply the coordinates by 1e{} \
+         (or another factor that brings the extent near 1) and divide the results by it",
+        rescale_exponent(*extent)
+    )]
+    Scale {
+        /// The cloud's robust extent ([`crate::frame::extent`]).
+        extent: Real,
+        /// Smallest extent computed in.
+        min: Real,
+        /// Largest extent computed in.
+        max: Real,
+    },
+    /// The input's coordinates are too large for their spacing: `f64` values at the cloud's
+    /// position are further apart than [`crate::frame::MAX_RESOLUTION_SHARE`] of the points'
+    /// spacing, so rounding has already changed the cloud's shape.
+    #[error("{}", precision_message(*magnitude, *resolution, *spacing))]
+    Precision {
+        /// Largest coordinate magnitude of the cloud's points (robustly: its centre's
+        /// largest coordinate plus its extent).
+        magnitude: Real,
+        /// The spacing of `f64` values at that magnitude.
+        resolution: Real,
+        /// The points' median nearest-neighbour spacing.
+        spacing: Real,
+    },
     /// The cloud does not look like a single curve; the variant says which test failed.
     ///
     /// Its message includes the inner refusal's, so the inner one is not also its
@@ -86,6 +116,28 @@ pub enum Error {
         /// The underlying error.
         error: std::io::Error,
     },
+}
+
+/// The power of ten that brings `extent` near 1.
+fn rescale_exponent(extent: Real) -> i32 {
+    -(extent.log10().round() as i32)
+}
+
+/// The message of [`Error::Precision`].
+fn precision_message(magnitude: Real, resolution: Real, spacing: Real) -> String {
+    let what = if spacing > 0.0 {
+        format!(
+            "more than 1/8 of the points' median spacing {spacing:.3e}: rounding has already \
+             moved the points by a sizeable share of their spacing"
+        )
+    } else {
+        "and at that resolution most points coincide".to_string()
+    };
+    format!(
+        "coordinates near {magnitude:.6e} are held to steps of {resolution:.3e} in double \
+         precision, {what}; store the coordinates relative to a nearby origin (subtract an \
+         offset near the cloud) before writing the file"
+    )
 }
 
 impl From<NotCurveLike> for Error {
@@ -214,6 +266,28 @@ pub enum NotCurveLike {
         /// The ordering radius `h`.
         h: Real,
     },
+    /// The fitted curve is not supported by the kept points: too few of them lie near it, or
+    /// stretches of it run where there are none (the last check of every result,
+    /// [`crate::reconstruct::MIN_POINTS_NEAR`], [`crate::reconstruct::MIN_CURVE_COVERED`]).
+    #[error(
+        "the fitted curve is not the cloud's: {:.0}% of the kept points lie within {distance:.4} \
+         of it (at least {:.0}% must) and {:.0}% of it has a point within {reach:.4} (at least \
+         {:.0}% must), so no curve is returned",
+        100.0 * points_near,
+        100.0 * crate::reconstruct::MIN_POINTS_NEAR,
+        100.0 * curve_covered,
+        100.0 * crate::reconstruct::MIN_CURVE_COVERED
+    )]
+    Unsupported {
+        /// Share of the kept points within `distance` of the curve.
+        points_near: Real,
+        /// Three half-thicknesses of the cloud (at least three spacings).
+        distance: Real,
+        /// Share of the curve's samples with a kept point within `reach`.
+        curve_covered: Real,
+        /// The ordering radius (at least `distance`).
+        reach: Real,
+    },
 }
 
 impl NotCurveLike {
@@ -226,6 +300,7 @@ impl NotCurveLike {
             NotCurveLike::FallsApart { .. } => &["component", "h"],
             NotCurveLike::WalkIncomplete { .. } => &[],
             NotCurveLike::TooFewOrdered { .. } => &["h"],
+            NotCurveLike::Unsupported { .. } => &[],
         }
     }
 }

@@ -91,6 +91,7 @@ pub mod bspline;
 pub mod corners;
 pub mod emst;
 pub mod error;
+pub mod frame;
 pub mod generate;
 pub mod graph;
 #[cfg(feature = "io")]

@@ -187,6 +187,9 @@ pub struct CurveResult<const D: usize> {
     /// ([`crate::metrics::half_thickness_along`] of the kept input points; empty where no
     /// stage measured it).
     pub half_thickness: Vec<Real>,
+    /// How well the kept input points support the curve (docs/METHOD.md §2.8b; zeros where no
+    /// stage measured it).
+    pub support: crate::metrics::Support,
     /// Whether the curve is closed.
     pub closed: bool,
     /// The sharp corners the curve keeps, in curve order (see [`crate::corners`]; empty for a
@@ -460,7 +463,8 @@ fn translate<const D: usize>(points: &mut [Point<D>], by: &Point<D>) {
 ///
 /// # Algorithm
 /// The cloud is first translated to its coordinate-wise median (so coordinates near 10¹² lose
-/// no precision, and one stray point far away does not decide the frame), cleared of scattered outliers by a density test ([`crate::outliers`]; not in
+/// no precision, and one stray point far away does not decide the frame; [`crate::frame`]
+/// refuses extents and coordinates double precision cannot hold), cleared of scattered outliers by a density test ([`crate::outliers`]; not in
 /// the paper, on by default), then thinned by iterated MLS ([`crate::mls::thin`], §2–§4), ordered
 /// ([`crate::ordering::order`], §5) and fitted with a least-squares B-spline
 /// ([`crate::bspline::fit`], §5 and Piegl & Tiller §9.4.1); the results are translated back.
@@ -494,7 +498,10 @@ pub fn reconstruct_with<const D: usize>(
     progress: &dyn crate::progress::Progress,
 ) -> Result<Reconstruction<D>> {
     validate(points, params)?;
-    let (centre, local) = local_frame(points)?;
+    let crate::frame::LocalFrame {
+        centre,
+        points: local,
+    } = crate::frame::local_frame(points)?;
 
     let t = Instant::now();
     let mut cloud = thin_cloud(&local, params, progress)?;
@@ -513,6 +520,7 @@ pub fn reconstruct_with<const D: usize>(
     keep_corners(&mut curve, &cloud, &local, params)?;
     curve.half_thickness = half_thickness_of(&curve.samples, &local, &cloud.kept);
     check_not_too_thick(&cloud, &curve)?;
+    curve.support = check_supported(&cloud, &curve, &local)?;
     progress.finish();
     let t_fit = ms(t);
 
@@ -530,6 +538,77 @@ pub fn reconstruct_with<const D: usize>(
             diagnostics: t_diag,
         },
     })
+}
+
+/// Points near the curve, within [`SUPPORT_DISTANCE`] × the cloud's half-thickness (or
+/// spacing) of it, as a share of the kept points: a result below it is refused.
+pub const MIN_POINTS_NEAR: Real = 0.5;
+
+/// Share of the curve's samples with a kept point within the ordering radius `h` (or
+/// [`SUPPORT_DISTANCE`] × the half-thickness): a result below it is refused.
+pub const MIN_CURVE_COVERED: Real = 0.9;
+
+/// Distance, in the thinning's half-thickness estimate (at least the spacing), within which a
+/// kept point counts as near the curve.
+pub const SUPPORT_DISTANCE: Real = 3.0;
+
+/// The last check of every result (docs/METHOD.md §2.8b, not in the paper): the kept input
+/// points must support the fitted curve, most of them near it ([`MIN_POINTS_NEAR`]) and
+/// points along nearly all of it ([`MIN_CURVE_COVERED`]). With
+/// [`ReconstructParams::component`] the points are those of that part: whose thin point lies
+/// within `2h` of the curve. No stage is meant to let a curve
+/// through that fails it; it stands between a fault in any of them and a curve the points do
+/// not support.
+///
+/// # Errors
+/// [`NotCurveLike::Unsupported`].
+pub(crate) fn check_supported<const D: usize>(
+    cloud: &CloudResult<D>,
+    curve: &CurveResult<D>,
+    local: &[Point<D>],
+) -> Result<crate::metrics::Support> {
+    // The curve itself, densely: the result's own samples may be as few as 2.
+    let dense = curve.bspline().sample(crate::metrics::SUPPORT_SAMPLES);
+    check_polyline_supported(cloud, &dense, curve.closed, local)
+}
+
+/// [`check_supported`] of the curve through `polyline` (dense).
+fn check_polyline_supported<const D: usize>(
+    cloud: &CloudResult<D>,
+    polyline: &[Point<D>],
+    closed: bool,
+    local: &[Point<D>],
+) -> Result<crate::metrics::Support> {
+    let t = &cloud.thinning;
+    let mut kept_points = cloud.kept.gather(local);
+    if cloud.params.component.is_some() {
+        // One part of the cloud: the points whose thin image lies in it (parts are apart by
+        // more than 2h between thin points).
+        let line = crate::metrics::PolylineIndex::new(polyline, closed);
+        let link = 2.0 * cloud.params.h;
+        kept_points = kept_points
+            .into_iter()
+            .zip(&t.points)
+            .filter(|(_, q)| line.closest(q).is_some_and(|c| c.distance <= link))
+            .map(|(p, _)| p)
+            .collect();
+    }
+    let sample = crate::subset::working_subset(&kept_points, HALF_THICKNESS_POINTS);
+    let points = sample.gather(&kept_points);
+    let w = t.half_thickness.max(t.spacing);
+    let distance = SUPPORT_DISTANCE * w;
+    let reach = cloud.params.h.max(distance);
+    let s = crate::metrics::support(polyline, closed, &points, distance, reach);
+    if s.points_near < MIN_POINTS_NEAR || s.curve_covered < MIN_CURVE_COVERED {
+        return Err(NotCurveLike::Unsupported {
+            points_near: s.points_near,
+            distance,
+            curve_covered: s.curve_covered,
+            reach,
+        }
+        .into());
+    }
+    Ok(s)
 }
 
 /// Points measured for the half-thickness along a curve: an order-independent subsample of
@@ -583,38 +662,6 @@ pub fn validate<const D: usize>(points: &[Point<D>], params: &ReconstructParams)
         });
     }
     Ok(())
-}
-
-/// The cloud translated to its coordinate-wise median, and that centre (added back at the
-/// end).
-///
-/// The median, not the bounding box's centre: one stray point far away would otherwise decide
-/// the frame, and with it the precision of every coordinate (a point at 10¹⁵ leaves the cloud
-/// itself on a grid of 1/8). The median of each coordinate is that of the points the curve
-/// runs through, whatever a few strays do. Not in the paper.
-pub(crate) fn local_frame<const D: usize>(
-    points: &[Point<D>],
-) -> Result<(Point<D>, Vec<Point<D>>)> {
-    let bbox = Aabb::of(points).ok_or(Error::TooFewPoints {
-        stage: "reconstruction",
-        needed: 3,
-        got: 0,
-    })?;
-    if bbox.diagonal() == 0.0 {
-        return Err(Error::Degenerate {
-            points: points.len(),
-        });
-    }
-    let centre: Point<D> = std::array::from_fn(|k| {
-        let mut c: Vec<Real> = points.iter().map(|p| p[k]).collect();
-        let mid = c.len() / 2;
-        let (_, m, _) = c.select_nth_unstable_by(mid, |a, b| a.total_cmp(b));
-        *m
-    });
-    let neg: Point<D> = std::array::from_fn(|k| -centre[k]);
-    let mut local = points.to_vec();
-    translate(&mut local, &neg);
-    Ok((centre, local))
 }
 
 /// Stages 1–2, the cloud-wide part: the outlier step ([`reject_outliers`]), the MLS thinning
@@ -825,6 +872,7 @@ pub(crate) fn fit_curve_of<const D: usize>(
     let fitted = fit(&ordering.fit_points, &fit_params)?;
     let samples = fitted.curve.sample(params.samples);
     Ok(CurveResult {
+        support: Default::default(),
         params: CurveParams {
             degree: fitted.curve.degree(),
             control_points: fitted.control_points,
@@ -966,5 +1014,72 @@ impl<const D: usize> Reconstruction<D> {
                     .collect(),
             );
         crate::plot::render_svg(&fig)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::generate::{curve2, GenerateParams, Shape2};
+
+    #[test]
+    fn a_curve_the_points_do_not_support_is_refused() {
+        let s = curve2(
+            Shape2::Sine,
+            &GenerateParams::new().with_points(800).with_seed(4),
+        )
+        .unwrap();
+        let rec = reconstruct(&s.points, &ReconstructParams::default()).unwrap();
+        let ok = check_supported(&rec.cloud, &rec.curve, &s.points).unwrap();
+        assert!(ok.points_near > 0.99 && ok.curve_covered > 0.99, "{ok:?}");
+        assert_eq!(rec.curve.support, ok);
+        let check =
+            |line: &[Point<2>]| check_polyline_supported(&rec.cloud, line, false, &s.points);
+
+        // Moved sideways by ten half-thicknesses: no point is near it.
+        let mut away = rec.curve.samples.clone();
+        let r = s.mean_half_thickness;
+        for p in &mut away {
+            p[1] += 10.0 * r;
+        }
+        let e = check(&away).unwrap_err();
+        let Error::NotCurveLike(NotCurveLike::Unsupported { points_near, .. }) = e else {
+            panic!("{e}");
+        };
+        assert!(points_near < 0.2, "{points_near}");
+
+        // The curve and as long a straight run into empty space: the points are all near it,
+        // but half of it has none.
+        let mut run = rec.curve.samples.clone();
+        let last = *run.last().unwrap();
+        let n = run.len();
+        let length: Real = run
+            .windows(2)
+            .map(|w| crate::point::dist(&w[0], &w[1]))
+            .sum();
+        for k in 1..=n {
+            run.push([last[0], last[1] + length * k as Real / n as Real]);
+        }
+        let e = check(&run).unwrap_err();
+        let Error::NotCurveLike(NotCurveLike::Unsupported {
+            points_near,
+            curve_covered,
+            ..
+        }) = e
+        else {
+            panic!("{e}");
+        };
+        assert!(
+            points_near > 0.99 && curve_covered < 0.6,
+            "{points_near} {curve_covered}"
+        );
+        assert!(e_message_names_the_cause(&check(&run)));
+    }
+
+    fn e_message_names_the_cause(r: &Result<crate::metrics::Support>) -> bool {
+        r.as_ref().err().is_some_and(|e| {
+            e.to_string()
+                .contains("the fitted curve is not the cloud's")
+        })
     }
 }

@@ -57,7 +57,13 @@ fn finish<const D: usize>(
     // Render every output in memory first, so that a failure leaves no output at all.
     let mut outputs: Vec<(PathBuf, Vec<u8>)> = Vec::new();
     let mut json = Vec::new();
-    graph_json::write_json(graph, params, a.timings.then_some(elapsed), &mut json)?;
+    graph_json::write_json(
+        graph,
+        params,
+        a.timings.then_some(elapsed),
+        a.per_point,
+        &mut json,
+    )?;
     outputs.push((a.output.clone(), json));
     if let Some(path) = &a.svg {
         let svg = graph.figure_svg(input, &a.input.display().to_string());

@@ -34,7 +34,13 @@ pub fn run(a: &PipeArgs) -> Result<()> {
     // Render every output in memory first, so that a failure leaves no output at all.
     let mut outputs: Vec<(PathBuf, Vec<u8>)> = Vec::new();
     let mut json = Vec::new();
-    io::pipe_json::write_json(&pipe, a.timings, &mut json)?;
+    io::pipe_json::write_json(
+        &pipe,
+        io::result_json::JsonOptions::default()
+            .with_timings(a.timings)
+            .with_per_point(a.per_point),
+        &mut json,
+    )?;
     outputs.push((a.output.clone(), json));
     if let Some(path) = &a.svg {
         let svg = pipe.figure_svg(&format!("pipe surface: {}", a.input.display()));

@@ -45,7 +45,13 @@ fn finish<const D: usize>(
     // Render every output in memory first, so that a failure leaves no output at all.
     let mut outputs: Vec<(PathBuf, Vec<u8>)> = Vec::new();
     let mut json = Vec::new();
-    result_json::write_json(&rec, a.timings, &mut json)?;
+    result_json::write_json(
+        &rec,
+        result_json::JsonOptions::default()
+            .with_timings(a.timings)
+            .with_per_point(a.per_point),
+        &mut json,
+    )?;
     outputs.push((a.output.clone(), json));
     if let Some(path) = &a.svg {
         let svg = rec.figure_svg(input, &a.input.display().to_string());

@@ -486,6 +486,29 @@ fn coordinates_near_1e_minus_12_give_a_finite_curve() {
 }
 
 #[test]
+fn coordinates_near_1e15_are_refused_for_their_precision() {
+    refused_input(
+        "offset",
+        "offset.xyz",
+        sine_rows(1000, |x, y| (x + 1e15, y)),
+        &["held to steps of 1.250e-1", "relative to a nearby origin"],
+    );
+}
+
+#[test]
+fn a_cloud_scaled_by_1e_minus_200_is_refused_for_its_scale() {
+    refused_input(
+        "scaled",
+        "scaled.xyz",
+        sine_rows(1000, |x, y| (x * 1e-200, y * 1e-200)),
+        &[
+            "outside the range 1e-50 to 1e50",
+            "multiply the coordinates by 1e199",
+        ],
+    );
+}
+
+#[test]
 fn collinear_points_give_a_straight_curve() {
     let d = Dir::new("line");
     let text: String = (0..500)

@@ -58,6 +58,34 @@ fn reconstruct_sample_writes_result_json_and_svg() {
 }
 
 #[test]
+fn per_point_arrays_are_written_only_when_asked_for() {
+    let d = Dir::new("per-point");
+    let input = sample_cloud();
+    for (out, extra) in [("small.json", None), ("full.json", Some("--per-point"))] {
+        let mut args = vec!["reconstruct", input.to_str().unwrap(), "-o", out, "-q"];
+        args.extend(extra);
+        let o = cloudcurve(&args, d.root());
+        assert!(o.status.success(), "{}", stderr(&o));
+    }
+    let (small, full) = (d.json("small.json"), d.json("full.json"));
+    assert!(small.get("thin_points").is_none() && small.get("thin_indices").is_none());
+    assert_eq!(full["thin_points"].as_array().unwrap().len(), 1000);
+    assert_eq!(full["thin_indices"].as_array().unwrap().len(), 1000);
+    // Everything else is the same, and the small document is a fraction of the full one.
+    let mut rest = full.clone();
+    rest.as_object_mut().unwrap().remove("thin_points");
+    rest.as_object_mut().unwrap().remove("thin_indices");
+    assert_eq!(rest, small);
+    assert!(d.read("small.json").len() * 4 < d.read("full.json").len() * 3);
+    assert!(
+        small["diagnostics"]["support"]["points_near"]
+            .as_f64()
+            .unwrap()
+            > 0.95
+    );
+}
+
+#[test]
 fn same_input_and_seed_give_the_same_bytes() {
     let d = Dir::new("determinism");
     let input = sample_cloud();

@@ -24,8 +24,23 @@ const OUTPUTS: [&str; 7] = [
 fn run_all(d: &Dir) -> std::process::Output {
     cloudcurve(
         &[
-            "graph", "two.xyz", "-o", "g.json", "--svg", "g.svg", "--cad", "g.dxf", "--cad",
-            "g.igs", "--cad", "g.step", "--ply", "g.ply", "--swc", "g.swc",
+            "graph",
+            "two.xyz",
+            "-o",
+            "g.json",
+            "--svg",
+            "g.svg",
+            "--cad",
+            "g.dxf",
+            "--cad",
+            "g.igs",
+            "--cad",
+            "g.step",
+            "--ply",
+            "g.ply",
+            "--swc",
+            "g.swc",
+            "--per-point",
         ],
         d.root(),
     )

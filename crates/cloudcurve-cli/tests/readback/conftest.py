@@ -133,7 +133,7 @@ def _curve_run(name, base):
             "csv": "samples.csv",
         }
     )
-    args = ["reconstruct", "cloud.xyz", "-o", "result.json", "-q"]
+    args = ["reconstruct", "cloud.xyz", "-o", "result.json", "-q", "--per-point"]
     for ext in CAD_EXTENSIONS:
         args += ["--cad", files[ext]]
     args += ["--points-ply", files["points_ply"], "--thin-ply", files["thin_ply"]]

@@ -24,6 +24,7 @@ measured values::
     ├── TooFewPointsError           stage, needed, got
     ├── InvalidParameterError       parameter, value, reason
     ├── DegenerateError             points
+    ├── PrecisionError              extent, min, max | magnitude, resolution, spacing
     ├── NotCurveLikeError           options
     │   ├── NotElongatedError       share, rho0, h_max
     │   ├── FallsApartError         sizes, link
@@ -49,6 +50,7 @@ from ._native import (
     NotCurveLikeError,
     NotElongatedError,
     Pipe,
+    PrecisionError,
     Reconstruction,
     Synthetic,
     TooFewOrderedError,
@@ -67,6 +69,7 @@ __all__ = [
     "CloudcurveError",
     "Curve",
     "DegenerateError",
+    "PrecisionError",
     "FallsApartError",
     "FitError",
     "Graph",

@@ -15,6 +15,7 @@ __all__ = [
     "CloudcurveError",
     "Curve",
     "DegenerateError",
+    "PrecisionError",
     "FallsApartError",
     "FitError",
     "Graph",
@@ -94,13 +95,32 @@ class DegenerateError(CloudcurveError):
 
     points: int
 
+class PrecisionError(CloudcurveError):
+    """Double precision cannot hold the cloud's shape (``kind == "precision"``).
+
+    ``detail == "scale"``: the extent is outside ``min``…``max`` (rescale the coordinates);
+    ``detail == "resolution"``: the steps between doubles at ``magnitude`` (``resolution``)
+    exceed 1/8 of the points' median ``spacing`` (subtract an offset near the cloud).
+    The other group's attributes are ``None``.
+    """
+
+    extent: Optional[float]
+    min: Optional[float]
+    max: Optional[float]
+    magnitude: Optional[float]
+    resolution: Optional[float]
+    spacing: Optional[float]
+
 class NotCurveLikeError(CloudcurveError):
     """The cloud is not one thick curve (``kind == "not_curve_like"``); the subclass says why.
 
     ``options``: the command-line options (keywords with ``_`` for ``-``) that can help.
     With ``detail == "too_thick"`` (the second attempt for very thick curves found a band
     ``width`` wide around a curve only ``length`` long, at ``rho0``) the error is this class
-    itself and has those three attributes too.
+    itself and has those three attributes too; so it is with ``detail == "unsupported"`` (the
+    last check of every result: only ``points_near`` of the kept points lie within
+    ``distance`` of the fitted curve, or only ``curve_covered`` of it has a point within
+    ``reach``).
     """
 
     options: list[str]
@@ -304,8 +324,10 @@ class Reconstruction:
     def timings(self) -> dict[str, float]:
         """Wall time of each stage in milliseconds."""
 
-    def to_json(self, timings: bool = False) -> str:
-        """The ``cloudcurve-result`` document, as ``cloudcurve reconstruct`` writes it."""
+    def to_json(self, timings: bool = False, per_point: bool = False) -> str:
+        """The ``cloudcurve-result`` document, as ``cloudcurve reconstruct`` writes it.
+
+        ``per_point`` adds ``thin_points`` and ``thin_indices`` (``--per-point``)."""
 
 @final
 class Pipe:
@@ -384,8 +406,10 @@ class Pipe:
     ) -> Tuple[npt.NDArray[np.float64], npt.NDArray[np.int64]]:
         """The rebuilt pipe (Fig. 17(f)) as ``(vertices (V, 3), faces (F, 3))``."""
 
-    def to_json(self, timings: bool = False) -> str:
-        """The pipe's ``cloudcurve-result`` document, as ``cloudcurve pipe`` writes it."""
+    def to_json(self, timings: bool = False, per_point: bool = False) -> str:
+        """The pipe's ``cloudcurve-result`` document, as ``cloudcurve pipe`` writes it.
+
+        ``per_point`` adds ``thin_points`` and ``thin_indices`` (``--per-point``)."""
 
 @final
 class GraphCurve:
@@ -461,8 +485,11 @@ class Graph:
     def diagnostics(self) -> dict[str, Any]:
         """The document's ``diagnostics``."""
 
-    def to_json(self) -> str:
-        """The ``cloudcurve-graph`` document, as ``cloudcurve graph`` writes it."""
+    def to_json(self, per_point: bool = False) -> str:
+        """The ``cloudcurve-graph`` document, as ``cloudcurve graph`` writes it.
+
+        ``per_point`` adds each curve's ``point_indices`` and ``diagnostics["noise_indices"]``
+        (``--per-point``)."""
 
 @final
 class Synthetic:

@@ -6,15 +6,15 @@ use super::refine::{
 use super::skeleton::Skeleton;
 use super::{CurveEnd, Graph, GraphCurve, GraphParams, GraphTimings, Node, NodeKind};
 use crate::emst::{components, UnionFind};
-use crate::error::Result;
+use crate::error::{NotCurveLike, Result};
 use crate::linalg::principal_axes;
 use crate::metrics::PolylineIndex;
 use crate::neighbours::NeighbourIndex;
 use crate::ordering::Ordering;
 use crate::point::{add, dist, dot, norm, normalize, sub, Point, Real};
 use crate::reconstruct::{
-    fit_curve_of, local_frame, order_curve, thin_cloud, CloudResult, CurveResult,
-    ReconstructParams, ORDER_POINTS,
+    fit_curve_of, order_curve, thin_cloud, CloudResult, CurveResult, ReconstructParams,
+    ORDER_POINTS,
 };
 use crate::stats::median_or;
 use crate::subset::{working_subset, Subset};
@@ -35,7 +35,10 @@ pub(super) fn run<const D: usize>(
     };
     let rp = &no_retry;
     crate::reconstruct::validate(points, rp)?;
-    let (centre, local) = local_frame(points)?;
+    let crate::frame::LocalFrame {
+        centre,
+        points: local,
+    } = crate::frame::local_frame(points)?;
     let mut cloud = thin_cloud(&local, rp, progress)?;
     let thinning_done = std::time::Instant::now();
     progress.start("network", 1);
@@ -80,6 +83,7 @@ pub(super) fn run<const D: usize>(
     let curves_done = std::time::Instant::now();
     let noise = assign_points(&cloud, &sample, &sample_points, &part_of, &mut curves)?;
     half_thickness(&local, &mut curves);
+    check_supported(&cloud, &local, &noise, &mut curves)?;
     progress.finish();
     // Back to the input frame.
     for p in cloud.thinning.points.iter_mut() {
@@ -116,6 +120,58 @@ fn half_thickness<const D: usize>(local: &[Point<D>], curves: &mut [GraphCurve<D
         );
         c.curve.half_thickness = c.half_thickness.clone();
     }
+}
+
+/// The last check of a network (as [`crate::reconstruct`]'s of one curve, docs/METHOD.md
+/// §2.8b): every curve must be supported by the kept points assigned to it, most of them near
+/// it and points along nearly all of it, and at most half of the kept points may be left as
+/// noise. Fills each curve's `support`.
+///
+/// # Errors
+/// [`NotCurveLike::Unsupported`] for the first curve (or the noise) that fails.
+fn check_supported<const D: usize>(
+    cloud: &CloudResult<D>,
+    local: &[Point<D>],
+    noise: &[u32],
+    curves: &mut [GraphCurve<D>],
+) -> Result<()> {
+    use crate::reconstruct::{MIN_CURVE_COVERED, MIN_POINTS_NEAR, SUPPORT_DISTANCE};
+    let t = &cloud.thinning;
+    let distance = SUPPORT_DISTANCE * t.half_thickness.max(t.spacing);
+    let reach = cloud.params.h.max(distance);
+    let kept = cloud.kept.len().max(1);
+    let near_any = 1.0 - noise.len() as Real / kept as Real;
+    if near_any < MIN_POINTS_NEAR {
+        return Err(NotCurveLike::Unsupported {
+            points_near: near_any,
+            distance,
+            curve_covered: 1.0,
+            reach,
+        }
+        .into());
+    }
+    for c in curves.iter_mut() {
+        let own: Vec<Point<D>> = c.point_indices.iter().map(|&i| local[i as usize]).collect();
+        let sample = working_subset(&own, crate::reconstruct::HALF_THICKNESS_POINTS);
+        let s = crate::metrics::support(
+            &c.curve.bspline().sample(crate::metrics::SUPPORT_SAMPLES),
+            c.curve.closed,
+            &sample.gather(&own),
+            distance,
+            reach,
+        );
+        if s.points_near < MIN_POINTS_NEAR || s.curve_covered < MIN_CURVE_COVERED {
+            return Err(NotCurveLike::Unsupported {
+                points_near: s.points_near,
+                distance,
+                curve_covered: s.curve_covered,
+                reach,
+            }
+            .into());
+        }
+        c.curve.support = s;
+    }
+    Ok(())
 }
 
 /// The curves and nodes of one part.

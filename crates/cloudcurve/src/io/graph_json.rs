@@ -4,15 +4,19 @@
 //! ```text
 //! format ("cloudcurve-graph"), version, dimension, input_points,
 //! curves [{closed, curve {type, degree, periodic, domain, knots, control_points},
-//!          samples, half_thickness, point_indices, part}],
+//!          samples, half_thickness, [point_indices], part}],
 //! nodes [{position, kind ("end" | "junction" | "crossing"),
 //!         curves [[curve index, "start" | "end" | "through"], …]}],
 //! parameters {…the reconstruct parameters…, min_part, max_turn_degrees, spur_factor},
 //! diagnostics {outliers, passes, spacing, half_thickness_estimate, parts, noise_points,
-//!              noise_indices, curves [{degree, control_points, fit_tolerance, rms_error,
+//!              [noise_indices], curves [{degree, control_points, fit_tolerance, rms_error,
 //!              max_error, mean_error, tolerance_met}]},
 //! [timings_ms {total, thinning, curves, assignment}]
 //! ```
+//!
+//! The keys in brackets are optional: `point_indices` and `noise_indices` (one entry per
+//! input point between them) only when asked for (`--per-point`), `timings_ms` with
+//! `--timings`.
 //!
 //! Every index (`point_indices`, `noise_indices`, `diagnostics.outliers.rejected_indices`)
 //! names an input point. The values each curve's fit chose for itself (its number of
@@ -54,7 +58,8 @@ struct CurveEntry<'a, const D: usize> {
     curve: Curve<'a, D>,
     samples: Points<'a, D>,
     half_thickness: &'a [Real],
-    point_indices: &'a [u32],
+    #[serde(skip_serializing_if = "Option::is_none")]
+    point_indices: Option<&'a [u32]>,
     part: usize,
 }
 
@@ -139,6 +144,7 @@ pub fn diagnostics<const D: usize>(graph: &Graph<D>) -> Value {
                 "max_error": fit.max_error,
                 "mean_error": fit.mean_error,
                 "tolerance_met": fit.tolerance_met,
+                "support": c.curve.support,
             })
         })
         .collect();
@@ -155,6 +161,7 @@ fn document<'a, const D: usize>(
     graph: &'a Graph<D>,
     params: &GraphParams,
     timings_ms: Option<f64>,
+    per_point: bool,
 ) -> Document<'a, D> {
     Document {
         format: GRAPH_FORMAT,
@@ -169,7 +176,7 @@ fn document<'a, const D: usize>(
                 curve: Curve::of(c.curve.bspline()),
                 samples: Points(&c.curve.samples),
                 half_thickness: &c.half_thickness,
-                point_indices: &c.point_indices,
+                point_indices: per_point.then_some(&c.point_indices[..]),
                 part: c.part,
             })
             .collect(),
@@ -183,7 +190,15 @@ fn document<'a, const D: usize>(
             })
             .collect(),
         parameters: parameters_of(graph, params),
-        diagnostics: diagnostics(graph),
+        diagnostics: {
+            let mut d = diagnostics(graph);
+            if !per_point {
+                if let Some(o) = d.as_object_mut() {
+                    o.remove("noise_indices");
+                }
+            }
+            d
+        },
         timings_ms: timings_ms.map(|total| Timings {
             total,
             thinning: graph.timings.thinning * 1e3,
@@ -199,13 +214,16 @@ fn document<'a, const D: usize>(
 /// Keys appear in a fixed order and numbers print as the shortest round-tripping decimal, so
 /// the same input and seed give the same bytes. `timings_ms` (the wall time of the whole
 /// run, in milliseconds, with the stages of [`crate::graph::GraphTimings`]) is written only
-/// when given, since it differs between runs.
+/// when given, since it differs between runs; the arrays with one entry per input point
+/// (each curve's `point_indices`, `diagnostics.noise_indices`) only with `per_point`
+/// ([`super::result_json::JsonOptions::per_point`]).
 pub fn to_json<const D: usize>(
     graph: &Graph<D>,
     params: &GraphParams,
     timings_ms: Option<f64>,
+    per_point: bool,
 ) -> Value {
-    serde_json::to_value(document(graph, params, timings_ms)).unwrap_or(Value::Null)
+    serde_json::to_value(document(graph, params, timings_ms, per_point)).unwrap_or(Value::Null)
 }
 
 /// Writes the same document as [`to_json`], pretty-printed with a trailing newline, without
@@ -217,9 +235,10 @@ pub fn write_json<const D: usize>(
     graph: &Graph<D>,
     params: &GraphParams,
     timings_ms: Option<f64>,
+    per_point: bool,
     w: &mut dyn std::io::Write,
 ) -> std::io::Result<()> {
-    serde_json::to_writer_pretty(&mut *w, &document(graph, params, timings_ms))?;
+    serde_json::to_writer_pretty(&mut *w, &document(graph, params, timings_ms, per_point))?;
     w.write_all(b"\n")
 }
 
@@ -246,20 +265,27 @@ pub(crate) mod tests {
         let params = GraphParams::default();
         let graph = reconstruct_graph(&points, &params).unwrap();
         for timings in [None, Some(1.5)] {
-            let mut streamed = Vec::new();
-            write_json(&graph, &params, timings, &mut streamed).unwrap();
-            let mut tree =
-                serde_json::to_string_pretty(&to_json(&graph, &params, timings)).unwrap();
-            tree.push('\n');
-            assert_eq!(String::from_utf8(streamed).unwrap(), tree);
+            for per_point in [false, true] {
+                let mut streamed = Vec::new();
+                write_json(&graph, &params, timings, per_point, &mut streamed).unwrap();
+                let mut tree =
+                    serde_json::to_string_pretty(&to_json(&graph, &params, timings, per_point))
+                        .unwrap();
+                tree.push('\n');
+                assert_eq!(String::from_utf8(streamed).unwrap(), tree);
+            }
         }
-        let v = to_json(&graph, &params, None);
+        let small = to_json(&graph, &params, None, false);
+        assert!(small["curves"][0].get("point_indices").is_none());
+        assert!(small["diagnostics"].get("noise_indices").is_none());
+        assert!(small["diagnostics"]["noise_points"].is_number());
+        let v = to_json(&graph, &params, None, true);
         assert_eq!(v["format"], "cloudcurve-graph");
         assert_eq!(v["version"], 1);
         assert_eq!(v["input_points"], 1200);
         assert!(v.get("timings_ms").is_none());
         assert_eq!(
-            to_json(&graph, &params, Some(2.0))["timings_ms"]["total"],
+            to_json(&graph, &params, Some(2.0), false)["timings_ms"]["total"],
             2.0
         );
         let curves = v["curves"].as_array().unwrap();

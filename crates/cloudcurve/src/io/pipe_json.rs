@@ -8,11 +8,12 @@
 //! ```text
 //! format, version, dimension, input_points, closed, kind, radius,
 //! spine {length, curve, samples}, surface_error, ordered_points, ordered_indices,
-//! fit_points, thin_points, thin_indices, parameters {…, pipe}, diagnostics {…, pipe}, [timings_ms]
+//! fit_points, [thin_points, thin_indices], parameters {…, pipe}, diagnostics {…, pipe},
+//! [timings_ms]
 //! ```
 
 use super::json_parts::{Curve, Points};
-use super::result_json::{diagnostics, RESULT_VERSION};
+use super::result_json::{diagnostics, JsonOptions, RESULT_VERSION};
 use crate::io::result_json::{Indices, Parameters as CurveParameters};
 use crate::pipe::refine::Refinement;
 use crate::pipe::{normals, radius, Criterion, Pipe, RadiusEstimate, RadiusMethod};
@@ -35,8 +36,10 @@ struct Document<'a> {
     ordered_points: Points<'a, 3>,
     ordered_indices: &'a [u32],
     fit_points: Points<'a, 3>,
-    thin_points: Points<'a, 3>,
-    thin_indices: Indices<'a>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    thin_points: Option<Points<'a, 3>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    thin_indices: Option<Indices<'a>>,
     parameters: Parameters<'a>,
     diagnostics: Diagnostics<'a>,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -106,7 +109,7 @@ struct PipeDiagnostics<'a> {
     pipeline_control_points: usize,
 }
 
-fn document(pipe: &Pipe, timings: bool) -> Document<'_> {
+fn document(pipe: &Pipe, opts: JsonOptions) -> Document<'_> {
     let rec = &pipe.spine;
     let error = &pipe.surface_error;
     let r = pipe.radius.value;
@@ -141,8 +144,8 @@ fn document(pipe: &Pipe, timings: bool) -> Document<'_> {
         ordered_points: Points(&rec.curve.ordering.points),
         ordered_indices: &rec.curve.ordering.indices,
         fit_points: Points(&rec.curve.ordering.fit_points),
-        thin_points: Points(&rec.cloud.thinning.points),
-        thin_indices: Indices(&rec.cloud.kept),
+        thin_points: opts.per_point.then_some(Points(&rec.cloud.thinning.points)),
+        thin_indices: opts.per_point.then_some(Indices(&rec.cloud.kept)),
         parameters: Parameters {
             spine: CurveParameters::new(&rec.cloud.params, &rec.curve.params),
             pipe: PipeParameters {
@@ -162,7 +165,9 @@ fn document(pipe: &Pipe, timings: bool) -> Document<'_> {
                 pipeline_control_points: pipe.pipeline_control_points,
             },
         },
-        timings_ms: timings.then(|| serde_json::to_value(rec.timings).unwrap_or(Value::Null)),
+        timings_ms: opts
+            .timings
+            .then(|| serde_json::to_value(rec.timings).unwrap_or(Value::Null)),
     }
 }
 
@@ -171,10 +176,10 @@ fn document(pipe: &Pipe, timings: bool) -> Document<'_> {
 ///
 /// Keys appear in a fixed order and numbers print as the shortest round-tripping decimal
 /// (non-finite ones, such as the local radius estimate when the radius was given, as
-/// `null`), so the same input and seed give the same bytes. Wall times are included only
-/// when `timings` is set (they differ between runs).
-pub fn to_json(pipe: &Pipe, timings: bool) -> Value {
-    serde_json::to_value(document(pipe, timings)).unwrap_or(Value::Null)
+/// `null`), so the same input and seed give the same bytes. Wall times and the per-point
+/// arrays are included only when `opts` asks for them ([`JsonOptions`]).
+pub fn to_json(pipe: &Pipe, opts: JsonOptions) -> Value {
+    serde_json::to_value(document(pipe, opts)).unwrap_or(Value::Null)
 }
 
 /// Writes the same document as [`to_json`], pretty-printed with a trailing newline, without
@@ -182,8 +187,12 @@ pub fn to_json(pipe: &Pipe, timings: bool) -> Value {
 ///
 /// # Errors
 /// When `w` fails.
-pub fn write_json(pipe: &Pipe, timings: bool, w: &mut dyn std::io::Write) -> std::io::Result<()> {
-    serde_json::to_writer_pretty(&mut *w, &document(pipe, timings))?;
+pub fn write_json(
+    pipe: &Pipe,
+    opts: JsonOptions,
+    w: &mut dyn std::io::Write,
+) -> std::io::Result<()> {
+    serde_json::to_writer_pretty(&mut *w, &document(pipe, opts))?;
     w.write_all(b"\n")
 }
 
@@ -199,13 +208,16 @@ mod tests {
         let params = PipeParams::default().with_radius(Some(0.5));
         let pipe = reconstruct_pipe(&s.points, s.normals.as_deref(), &params).unwrap();
         for timings in [false, true] {
+            let opts = JsonOptions::default()
+                .with_timings(timings)
+                .with_per_point(timings);
             let mut streamed = Vec::new();
-            write_json(&pipe, timings, &mut streamed).unwrap();
-            let mut tree = serde_json::to_string_pretty(&to_json(&pipe, timings)).unwrap();
+            write_json(&pipe, opts, &mut streamed).unwrap();
+            let mut tree = serde_json::to_string_pretty(&to_json(&pipe, opts)).unwrap();
             tree.push('\n');
             assert_eq!(String::from_utf8(streamed).unwrap(), tree);
         }
-        let v = to_json(&pipe, false);
+        let v = to_json(&pipe, JsonOptions::default().with_per_point(true));
         let keys: Vec<&str> = v.as_object().unwrap().keys().map(|k| k.as_str()).collect();
         assert_eq!(
             keys,

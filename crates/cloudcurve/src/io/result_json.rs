@@ -11,6 +11,32 @@ use serde_json::{json, Map, Value};
 /// Version of the result format.
 pub const RESULT_VERSION: u32 = 1;
 
+/// What a result document holds beyond its default keys (the same for the curve, pipe and
+/// network documents).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct JsonOptions {
+    /// `timings_ms`: wall times, which differ between runs (`--timings`).
+    pub timings: bool,
+    /// The arrays with one entry per kept input point (`--per-point`): `thin_points` and
+    /// `thin_indices` (in a network: each curve's `point_indices` and
+    /// `diagnostics.noise_indices`). Left out by default: at 10⁶ points they are most of a
+    /// 65 MB document, and the curve, its samples, and the ordered and fit points with their
+    /// indices are what most readers need.
+    pub per_point: bool,
+}
+
+impl JsonOptions {
+    /// The default keys and, when `timings` is set, `timings_ms`.
+    pub fn with_timings(self, timings: bool) -> Self {
+        JsonOptions { timings, ..self }
+    }
+
+    /// The default keys and, when `per_point` is set, the per-point arrays.
+    pub fn with_per_point(self, per_point: bool) -> Self {
+        JsonOptions { per_point, ..self }
+    }
+}
+
 /// The input index of each thin point: the kept subset's members, written without copying.
 pub(crate) struct Indices<'a>(pub(crate) &'a Subset);
 
@@ -87,8 +113,10 @@ struct Document<'a, const D: usize> {
     ordered_points: Points<'a, D>,
     ordered_indices: &'a [u32],
     fit_points: Points<'a, D>,
-    thin_points: Points<'a, D>,
-    thin_indices: Indices<'a>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    thin_points: Option<Points<'a, D>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    thin_indices: Option<Indices<'a>>,
     parameters: Parameters<'a>,
     diagnostics: Value,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -97,7 +125,8 @@ struct Document<'a, const D: usize> {
 
 /// The `diagnostics` object of the [`to_json`] document on its own: the outlier step (with the
 /// indices of the rejected input points), the per-pass reports, the spacing and
-/// half-thickness estimates, the ordering and the fit errors. Small (it holds no point lists),
+/// half-thickness estimates, the ordering, the fit errors and the support of the curve by the
+/// kept points ([`crate::metrics::Support`]). Small (it holds no point lists),
 /// so bindings can offer it without serialising the whole result.
 pub fn diagnostics<const D: usize>(rec: &Reconstruction<D>) -> Value {
     let (cloud, one) = (&rec.cloud, &rec.curve);
@@ -121,6 +150,7 @@ pub fn diagnostics<const D: usize>(rec: &Reconstruction<D>) -> Value {
             "tolerance_met": one.fit.tolerance_met,
         }),
     );
+    out.insert("support".into(), json!(one.support));
     Value::Object(out)
 }
 
@@ -160,7 +190,7 @@ pub fn parameters<const D: usize>(rec: &Reconstruction<D>) -> Value {
         .unwrap_or(Value::Null)
 }
 
-fn document<const D: usize>(rec: &Reconstruction<D>, timings: bool) -> Document<'_, D> {
+fn document<const D: usize>(rec: &Reconstruction<D>, opts: JsonOptions) -> Document<'_, D> {
     let curve = rec.bspline();
     let (cloud, one) = (&rec.cloud, &rec.curve);
     Document {
@@ -176,11 +206,13 @@ fn document<const D: usize>(rec: &Reconstruction<D>, timings: bool) -> Document<
         ordered_points: Points(&one.ordering.points),
         ordered_indices: &one.ordering.indices,
         fit_points: Points(&one.ordering.fit_points),
-        thin_points: Points(&cloud.thinning.points),
-        thin_indices: Indices(&cloud.kept),
+        thin_points: opts.per_point.then_some(Points(&cloud.thinning.points)),
+        thin_indices: opts.per_point.then_some(Indices(&cloud.kept)),
         parameters: Parameters::new(&cloud.params, &one.params),
         diagnostics: diagnostics(rec),
-        timings_ms: timings.then(|| serde_json::to_value(rec.timings).unwrap_or(Value::Null)),
+        timings_ms: opts
+            .timings
+            .then(|| serde_json::to_value(rec.timings).unwrap_or(Value::Null)),
     }
 }
 
@@ -202,10 +234,10 @@ pub fn corners_json<const D: usize>(corners: &[crate::corners::Corner<D>]) -> Ve
 /// The result of [`crate::reconstruct::reconstruct`] as a `cloudcurve-result` JSON object.
 ///
 /// Keys appear in a fixed order and numbers print as the shortest round-tripping decimal, so
-/// the same input and seed give the same bytes. Wall times are included only when `timings`
-/// is set (they differ between runs).
-pub fn to_json<const D: usize>(rec: &Reconstruction<D>, timings: bool) -> Value {
-    serde_json::to_value(document(rec, timings)).unwrap_or(Value::Null)
+/// the same input and seed give the same bytes. Wall times and the per-point arrays are
+/// included only when `opts` asks for them ([`JsonOptions`]).
+pub fn to_json<const D: usize>(rec: &Reconstruction<D>, opts: JsonOptions) -> Value {
+    serde_json::to_value(document(rec, opts)).unwrap_or(Value::Null)
 }
 
 /// Writes the same document as [`to_json`], pretty-printed with a trailing newline, without
@@ -215,10 +247,10 @@ pub fn to_json<const D: usize>(rec: &Reconstruction<D>, timings: bool) -> Value 
 /// When `w` fails.
 pub fn write_json<const D: usize>(
     rec: &Reconstruction<D>,
-    timings: bool,
+    opts: JsonOptions,
     w: &mut dyn std::io::Write,
 ) -> std::io::Result<()> {
-    serde_json::to_writer_pretty(&mut *w, &document(rec, timings))?;
+    serde_json::to_writer_pretty(&mut *w, &document(rec, opts))?;
     w.write_all(b"\n")
 }
 
@@ -241,16 +273,33 @@ mod tests {
         .unwrap();
         let rec = reconstruct(&s.points, &ReconstructParams::default()).unwrap();
         for timings in [false, true] {
-            let mut streamed = Vec::new();
-            write_json(&rec, timings, &mut streamed).unwrap();
-            let mut tree = serde_json::to_string_pretty(&to_json(&rec, timings)).unwrap();
-            tree.push('\n');
-            assert_eq!(String::from_utf8(streamed).unwrap(), tree);
+            for per_point in [false, true] {
+                let opts = JsonOptions::default()
+                    .with_timings(timings)
+                    .with_per_point(per_point);
+                let mut streamed = Vec::new();
+                write_json(&rec, opts, &mut streamed).unwrap();
+                let mut tree = serde_json::to_string_pretty(&to_json(&rec, opts)).unwrap();
+                tree.push('\n');
+                assert_eq!(String::from_utf8(streamed).unwrap(), tree);
+            }
         }
-        let v = to_json(&rec, false);
+        let v = to_json(&rec, JsonOptions::default());
         assert_eq!(v["format"], "cloudcurve-result");
         assert!(v.get("timings_ms").is_none());
-        assert_eq!(v["thin_points"].as_array().unwrap().len(), 800);
+        assert!(v.get("thin_points").is_none() && v.get("thin_indices").is_none());
         assert_eq!(v["diagnostics"], diagnostics(&rec));
+        assert!(v["diagnostics"]["support"]["points_near"].as_f64().unwrap() > 0.99);
+        let full = to_json(&rec, JsonOptions::default().with_per_point(true));
+        assert_eq!(full["thin_points"].as_array().unwrap().len(), 800);
+        assert_eq!(full["thin_indices"].as_array().unwrap().len(), 800);
+        // The per-point arrays come between `fit_points` and `parameters`; nothing else moves.
+        let keys = |v: &Value| -> Vec<String> { v.as_object().unwrap().keys().cloned().collect() };
+        let mut without = keys(&full);
+        without.retain(|k| k != "thin_points" && k != "thin_indices");
+        assert_eq!(without, keys(&v));
+        let at = keys(&full).iter().position(|k| k == "thin_points").unwrap();
+        assert_eq!(keys(&full)[at - 1], "fit_points");
+        assert_eq!(keys(&full)[at + 2], "parameters");
     }
 }

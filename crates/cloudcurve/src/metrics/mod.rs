@@ -295,3 +295,61 @@ pub fn half_thickness_along<const D: usize>(
         })
         .collect()
 }
+
+/// Samples of a curve measured by [`support`] (whatever the samples the result reports).
+pub const SUPPORT_SAMPLES: usize = 2000;
+
+/// How well a cloud supports a curve fitted to it ([`support`]): the check every result
+/// passes before it is returned (docs/METHOD.md §2.8b).
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
+pub struct Support {
+    /// Distance within which a point counts as near the curve.
+    pub distance: Real,
+    /// Share of the points within `distance` of the curve.
+    pub points_near: Real,
+    /// Distance within which a point counts as supporting a stretch of the curve.
+    pub reach: Real,
+    /// Share of the curve's samples with a point within `reach`.
+    pub curve_covered: Real,
+}
+
+/// The [`Support`] of the curve through `samples` (closed: the last joins the first; dense
+/// enough that the polyline is the curve, as [`SUPPORT_SAMPLES`] are) by `points`: the share
+/// of the points within `distance` of the polyline, and the share of the samples with a
+/// point within `reach`. Not in the paper.
+pub fn support<const D: usize>(
+    samples: &[Point<D>],
+    closed: bool,
+    points: &[Point<D>],
+    distance: Real,
+    reach: Real,
+) -> Support {
+    use rayon::prelude::*;
+    let mut out = Support {
+        distance,
+        reach,
+        ..Support::default()
+    };
+    if samples.is_empty() || points.is_empty() {
+        return out;
+    }
+    let line = PolylineIndex::new(samples, closed);
+    let near = points
+        .par_iter()
+        .filter(|p| line.closest(p).is_some_and(|c| c.distance <= distance))
+        .count();
+    out.points_near = near as Real / points.len() as Real;
+    let Ok(index) = crate::neighbours::NeighbourIndex::new(points) else {
+        return out;
+    };
+    let covered = samples
+        .par_iter()
+        .filter(|s| {
+            index
+                .nearest_one(s)
+                .is_some_and(|(_, d2)| d2.sqrt() <= reach)
+        })
+        .count();
+    out.curve_covered = covered as Real / samples.len() as Real;
+    out
+}

@@ -274,6 +274,9 @@ fn principal_std(points: &[Point<3>]) -> Real {
 /// # Errors
 /// * [`Error::NonFinite`], [`Error::TooFewPoints`] (fewer than [`MIN_POINTS`]),
 ///   [`Error::InvalidParameter`] (bad normals, a non-positive radius, `rounds == 0`);
+/// * [`Error::Degenerate`], [`Error::Scale`], [`Error::Precision`] from the working frame
+///   ([`crate::frame`]: the computation runs about the points' median, and the results are
+///   moved back);
 /// * [`Error::NotAPipe`] when a criterion fails, naming it with its value and threshold;
 /// * the errors of [`reconstruct`] on the translated cloud.
 pub fn reconstruct_pipe(
@@ -305,12 +308,19 @@ pub fn reconstruct_pipe(
             reason: "at least one round is needed".into(),
         });
     }
+    let frame = crate::frame::local_frame(points)?;
+    let mut pipe = pipe_in_frame(&frame.points, normals, params)?;
+    pipe.move_by(&frame.centre)?;
+    Ok(pipe)
+}
+
+/// [`reconstruct_pipe`] of points already in their working frame ([`crate::frame`]).
+fn pipe_in_frame(
+    points: &[Point<3>],
+    normals: Option<&[Point<3>]>,
+    params: &PipeParams,
+) -> Result<Pipe> {
     let bbox = Aabb::of(points).expect("non-empty");
-    if bbox.diagonal() == 0.0 {
-        return Err(Error::Degenerate {
-            points: points.len(),
-        });
-    }
     let index = NeighbourIndex::new(points)?;
     let (given, normals_estimated) = match normals {
         Some(n) => (normals::unit_normals(points.len(), n)?, false),
@@ -402,6 +412,7 @@ pub fn reconstruct_pipe(
             },
             samples: refit.curve.sample(params.spine.samples),
             half_thickness: Vec::new(),
+            support: rec.curve.support,
             corners: Vec::new(),
             closed: refinement.closed,
             ordering: Ordering {
@@ -488,6 +499,24 @@ fn flip_count(a: &[Point<3>], b: &[Point<3>]) -> usize {
 }
 
 impl Pipe {
+    /// Moves every position of the result by `by` (the working frame's centre): the spine,
+    /// its thin and ordered points and the translated points. Distances and normals do not
+    /// change.
+    fn move_by(&mut self, by: &Point<3>) -> Result<()> {
+        self.spine.curve.move_by(by)?;
+        for p in self
+            .spine
+            .cloud
+            .thinning
+            .points
+            .iter_mut()
+            .chain(self.translated.iter_mut())
+        {
+            *p = crate::point::add(p, by);
+        }
+        Ok(())
+    }
+
     /// The rebuilt pipe (Fig. 17(f)) as a tube mesh with `segments` vertices per ring and an
     /// automatic number of rings: 8 per control point of the spine, between 64 and 2000.
     ///

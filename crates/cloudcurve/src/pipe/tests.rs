@@ -165,8 +165,8 @@ fn same_input_and_seed_give_the_same_pipe() {
     let a = reconstruct_pipe(&s.points, s.normals.as_deref(), &PipeParams::default()).unwrap();
     let b = reconstruct_pipe(&s.points, s.normals.as_deref(), &PipeParams::default()).unwrap();
     assert_eq!(
-        crate::io::pipe_json::to_json(&a, false),
-        crate::io::pipe_json::to_json(&b, false)
+        crate::io::pipe_json::to_json(&a, Default::default()),
+        crate::io::pipe_json::to_json(&b, Default::default())
     );
 }
 
