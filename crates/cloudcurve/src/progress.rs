@@ -9,9 +9,16 @@
 /// Calls come from worker threads, hence `Sync`; [`Progress::advance`] is called about once
 /// per thousand points, so an implementation may take a lock.
 pub trait Progress: Sync {
-    /// A stage named `stage` starts with `total` units of work (points, for the thinning).
+    /// A stage named `stage` starts with `total` units of work (points, for the thinning; 1
+    /// for a stage that reports only its end: the outlier step, the pilot run, an EMST).
     fn start(&self, stage: &str, total: u64) {
         let _ = (stage, total);
+    }
+    /// A stage named `stage` starts with `total` bytes to read (0 when unknown, as for
+    /// standard input); [`Progress::advance`] then counts bytes. By default the same as
+    /// [`Progress::start`].
+    fn start_bytes(&self, stage: &str, total: u64) {
+        self.start(stage, total);
     }
     /// `done` more units of the current stage are finished.
     fn advance(&self, done: u64) {

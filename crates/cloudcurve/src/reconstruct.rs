@@ -677,7 +677,9 @@ pub fn thin_cloud<const D: usize>(
     params: &ReconstructParams,
     progress: &dyn crate::progress::Progress,
 ) -> Result<CloudResult<D>> {
+    progress.start("outliers", 1);
     let outliers = reject_outliers(points, &params.outliers, params.thin.work_points)?;
+    progress.finish();
     let kept = outliers.kept_subset(points.len());
     if kept.len() < 3 {
         return Err(Error::TooFewPoints {
@@ -713,9 +715,10 @@ pub fn thin_cloud<const D: usize>(
             .clone()
             .with_rho0(THICK_RHO0)
             .with_h_max(Some(THICK_H_MAX_SHARE * diagonal));
-        if ball_elongated_share(cloud, &thick, THICK_H_MAX_SHARE * diagonal)?
-            < 1.0 - MAX_CAPPED_SHARE
-        {
+        progress.start("second attempt", 1);
+        let share = ball_elongated_share(cloud, &thick, THICK_H_MAX_SHARE * diagonal)?;
+        progress.finish();
+        if share < 1.0 - MAX_CAPPED_SHARE {
             return Err(refusal);
         }
         let second = thin_with(cloud, &thick, progress)?;

@@ -21,8 +21,8 @@ pub fn run(a: &GraphArgs) -> Result<()> {
         cad_header_timestamp()?
     };
     let options = read_options(a.pipeline.max_points);
-    let table = io::read_points_with(&a.input, &options)?;
     let bars = crate::progress::Bars::new(a.quiet);
+    let table = io::read_points_with_progress(&a.input, &options, &bars)?;
     let started = Instant::now();
     match table.dimension {
         2 => {

@@ -5,7 +5,7 @@ use crate::args::PipeArgs;
 use crate::resolve::{mesh_segments, pipe_params, read_options};
 use anyhow::{bail, Result};
 use cloudcurve::io::{self, MeshFormat};
-use cloudcurve::pipe::reconstruct_pipe;
+use cloudcurve::pipe::reconstruct_pipe_with;
 use std::path::PathBuf;
 
 /// Runs the command.
@@ -18,7 +18,8 @@ pub fn run(a: &PipeArgs) -> Result<()> {
         .collect::<Result<Vec<_>>>()?;
     let cad = cad_formats(&a.cad)?;
     let options = read_options(a.max_points);
-    let table = io::read_points_with(&a.input, &options)?;
+    let bars = crate::progress::Bars::new(a.quiet);
+    let table = io::read_points_with_progress(&a.input, &options, &bars)?;
     if table.dimension != 3 {
         bail!(
             "{}: a pipe surface needs 3D points (x y z, with nx ny nz normals), got {} columns of coordinates",
@@ -28,7 +29,7 @@ pub fn run(a: &PipeArgs) -> Result<()> {
     }
     let points = table.points::<3>();
     let params = pipe_params(a);
-    let pipe = reconstruct_pipe(&points, table.normals.as_deref(), &params)
+    let pipe = reconstruct_pipe_with(&points, table.normals.as_deref(), &params, &bars)
         .map_err(|e| about_input(e, &table.source_name))?;
 
     // Render every output in memory first, so that a failure leaves no output at all.

@@ -14,8 +14,8 @@ pub fn run(a: &ReconstructArgs) -> Result<()> {
     // Check the CAD extensions before the (long) reconstruction.
     let cad = cad_formats(&a.cad)?;
     let options = read_options(a.pipeline.max_points);
-    let table = io::read_points_with(&a.input, &options)?;
     let bars = crate::progress::Bars::new(a.quiet);
+    let table = io::read_points_with_progress(&a.input, &options, &bars)?;
     match table.dimension {
         2 => {
             let pts = table.points::<2>();

@@ -779,3 +779,89 @@ fn corners_of_a_square_are_listed_marked_and_switched_off() {
     assert!(stderr(&o).contains("corner-angle"), "{}", stderr(&o));
     assert!(!d.root().join("bad.json").exists());
 }
+
+/// A cloud whose reconstruction lasts a few seconds: 600,000 points of a generated sine.
+fn slow_cloud(d: &Dir) {
+    let o = cloudcurve(
+        &["generate", "sine", "-n", "600000", "-o", "big.xyz", "-q"],
+        d.root(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+}
+
+#[test]
+fn progress_is_drawn_only_on_a_terminal_and_never_with_quiet() {
+    let d = Dir::new("progress");
+    slow_cloud(&d);
+    // Standard error is a pipe here: the summary line only, no progress line or escape code.
+    let o = cloudcurve(&["reconstruct", "big.xyz", "-o", "a.json"], d.root());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let e = stderr(&o);
+    assert_eq!(e.lines().count(), 1, "{e}");
+    assert!(e.starts_with("cloudcurve: 600000 points (2D)"), "{e}");
+    assert!(!e.contains('\r') && !e.contains('\u{1b}'), "{e:?}");
+    // --quiet: nothing at all on success, the error alone on failure.
+    let o = cloudcurve(&["reconstruct", "big.xyz", "-o", "b.json", "-q"], d.root());
+    assert!(o.status.success() && o.stderr.is_empty() && o.stdout.is_empty());
+    let o = cloudcurve(
+        &[
+            "reconstruct",
+            "big.xyz",
+            "-o",
+            "c.json",
+            "-q",
+            "--rho0",
+            "2",
+        ],
+        d.root(),
+    );
+    assert_eq!(o.status.code(), Some(2));
+    assert_eq!(stderr(&o).lines().count(), 1, "{}", stderr(&o));
+
+    // On a terminal (a pseudo-terminal from util-linux `script`, where it exists), every stage
+    // after the first second has its line; with that second set to 0, every stage: reading
+    // and the stages that report nothing until they end among them.
+    let Ok(probe) = std::process::Command::new("script")
+        .arg("--version")
+        .output()
+    else {
+        eprintln!("no `script`: the terminal half of the test is skipped");
+        return;
+    };
+    if !probe.status.success() {
+        return;
+    }
+    let bin = env!("CARGO_BIN_EXE_cloudcurve");
+    for (quiet, out) in [(false, "t.json"), (true, "q.json")] {
+        let cmd = format!(
+            "{bin} reconstruct big.xyz -o {out}{}",
+            if quiet { " -q" } else { "" }
+        );
+        let o = std::process::Command::new("script")
+            .args(["-qec", &cmd, "/dev/null"])
+            .env("CLOUDCURVE_PROGRESS_AFTER_MS", "0")
+            .current_dir(d.root())
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", stderr(&o));
+        let shown = String::from_utf8_lossy(&o.stdout).into_owned();
+        if quiet {
+            assert!(!shown.contains("thinning pass"), "{shown}");
+            assert!(!shown.contains("cloudcurve:"), "{shown}");
+        } else {
+            for stage in [
+                "reading",
+                "outliers",
+                "spacing and pilot",
+                "EMST, pass 1/",
+                "thinning pass 1/",
+                "ordering",
+                "B-spline fit",
+            ] {
+                assert!(shown.contains(stage), "{stage} missing: {shown}");
+            }
+            assert!(shown.contains("cloudcurve: 600000 points (2D)"), "{shown}");
+        }
+    }
+    assert_eq!(d.read("t.json"), d.read("a.json"));
+}

@@ -263,8 +263,59 @@ pub fn read_points(path: &Path) -> Result<PointTable, ReadError> {
 /// A [`ReadError`] naming the file (and line, where there is one): unknown extension, the
 /// file cannot be opened or read, or any content error of [`read_points_from_with`].
 pub fn read_points_with(path: &Path, options: &ReadOptions) -> Result<PointTable, ReadError> {
+    read_points_with_progress(path, options, &crate::progress::NoProgress)
+}
+
+/// Bytes read between two [`crate::progress::Progress::advance`] calls of
+/// [`read_points_with_progress`].
+const READ_PROGRESS_BYTES: u64 = 1 << 20;
+
+/// A reader that reports the bytes it has read to a [`crate::progress::Progress`].
+struct Counting<'a, R> {
+    inner: R,
+    progress: &'a dyn crate::progress::Progress,
+    unreported: u64,
+}
+
+impl<R: io::Read> io::Read for Counting<'_, R> {
+    fn read(&mut self, buf: &mut [u8]) -> io::Result<usize> {
+        let n = self.inner.read(buf)?;
+        self.unreported += n as u64;
+        if self.unreported >= READ_PROGRESS_BYTES || (n == 0 && self.unreported > 0) {
+            self.progress.advance(self.unreported);
+            self.unreported = 0;
+        }
+        Ok(n)
+    }
+}
+
+/// [`read_points_with`], reporting the bytes read to `progress` as the stage `"reading"`
+/// (its total is the file's size; 0 for standard input, whose size is unknown).
+///
+/// # Algorithm
+/// As [`read_points_with`]; `progress` only observes.
+///
+/// # Errors
+/// As [`read_points_with`].
+pub fn read_points_with_progress(
+    path: &Path,
+    options: &ReadOptions,
+    progress: &dyn crate::progress::Progress,
+) -> Result<PointTable, ReadError> {
     if path.as_os_str() == "-" {
-        return read_points_sniffed(io::stdin().lock(), STDIN_NAME, options);
+        progress.start_bytes("reading", 0);
+        let stdin = io::stdin().lock();
+        let reader = BufReader::with_capacity(
+            1 << 16,
+            Counting {
+                inner: stdin,
+                progress,
+                unreported: 0,
+            },
+        );
+        let table = read_points_sniffed(reader, STDIN_NAME, options);
+        progress.finish();
+        return table;
     }
     let format = format_for_path(path)?;
     let name = path.display().to_string();
@@ -275,8 +326,18 @@ pub fn read_points_with(path: &Path, options: &ReadOptions) -> Result<PointTable
         return Err(ReadError::new(&name, ReadErrorKind::Open(e)));
     }
     let size = metadata.filter(|m| m.is_file()).map(|m| m.len());
-    let reader = BufReader::with_capacity(1 << 16, file);
-    read_any(reader, format, &name, options, size)
+    progress.start_bytes("reading", size.unwrap_or(0));
+    let reader = BufReader::with_capacity(
+        1 << 16,
+        Counting {
+            inner: file,
+            progress,
+            unreported: 0,
+        },
+    );
+    let table = read_any(reader, format, &name, options, size);
+    progress.finish();
+    table
 }
 
 /// Reads points in `format` from `reader` with the default [`ReadOptions`].

@@ -454,7 +454,10 @@ pub fn thin_with<const D: usize>(
             got: n,
         });
     }
-    let setup = Setup::new(points, params)?;
+    progress.start("spacing and pilot H₀", 1);
+    let setup = Setup::new(points, params);
+    progress.finish();
+    let setup = setup?;
     let mut state = PassState {
         current: points.to_vec(),
         tangents: vec![[0.0; D]; n],
@@ -465,11 +468,7 @@ pub fn thin_with<const D: usize>(
     let mut half_thickness = 0.0;
     let pool = ScratchPool::new(setup.work.len());
     for pass in 1..=params.max_passes {
-        progress.start(
-            &format!("thinning pass {pass}/{}", params.max_passes),
-            n as u64,
-        );
-        let steps = pass_steps(&setup, &state, params, &pool, progress)?;
+        let steps = pass_steps(&setup, &state, params, &pool, pass, progress)?;
         progress.finish();
         let errors: Vec<Real> = steps
             .iter()
@@ -591,15 +590,18 @@ type PointStep<const D: usize> = (Option<Step<D>>, RadiusOutcome, usize);
 /// One pass's MLS steps for every point, all from the positions of the previous pass
 /// (Jacobi): the working points by Algorithm 2 over neighbourhoods collected by Algorithm 1
 /// on one EMST (or kd-tree) of the working points; every other point projected onto the local
-/// quadratic of its nearest working point.
+/// quadratic of its nearest working point. Reported to `progress` as two stages: the EMST of
+/// pass `pass`, then its points (finished by the caller).
 fn pass_steps<const D: usize>(
     setup: &Setup,
     state: &PassState<D>,
     params: &ThinParams,
     pool: &ScratchPool,
+    pass: usize,
     progress: &dyn crate::progress::Progress,
 ) -> Result<Vec<PointStep<D>>> {
     use crate::progress::PROGRESS_CHUNK;
+    progress.start(&format!("EMST, pass {pass}/{}", params.max_passes), 1);
     let work = &setup.work;
     let full = work.is_all();
     let n = state.current.len();
@@ -625,6 +627,11 @@ fn pass_steps<const D: usize>(
             Connectivity::Ball(&kd)
         }
     };
+    progress.finish();
+    progress.start(
+        &format!("thinning pass {pass}/{}", params.max_passes),
+        n as u64,
+    );
     let cur = &state.current;
     let wp = &wpos;
     let start_radii = &state.radii;

@@ -56,7 +56,7 @@ use crate::neighbours::NeighbourIndex;
 use crate::ordering::Ordering;
 use crate::point::{dist, validate_finite, Aabb, Point, Real};
 use crate::reconstruct::{
-    reconstruct, CurveParams, CurveResult, ReconstructParams, Reconstruction,
+    reconstruct_with, CurveParams, CurveResult, ReconstructParams, Reconstruction,
 };
 use serde::Serialize;
 
@@ -263,7 +263,7 @@ fn principal_std(points: &[Point<3>]) -> Real {
 ///    and `local_radius_dispersion`.
 /// 3. `r` = the given radius, else the local estimate; checks `radius_vs_extent`.
 /// 4. Each round: translate `Pᵢ + r nᵢ` ([`spine::translate_to_axis`]), check `elongation`,
-///    run [`reconstruct`] on the translated cloud, project every surface point on the spine
+///    run [`crate::reconstruct::reconstruct`] on the translated cloud, project every surface point on the spine
 ///    ([`radius::spine_feet`]), re-orient the normals towards their feet and, unless given,
 ///    set `r` to the least-squares radius about the spine ([`radius::spine_radius`]).
 /// 5. Surface error `|dist(Pᵢ, spine) − r|`; checks `surface_rms`.
@@ -278,11 +278,29 @@ fn principal_std(points: &[Point<3>]) -> Real {
 ///   ([`crate::frame`]: the computation runs about the points' median, and the results are
 ///   moved back);
 /// * [`Error::NotAPipe`] when a criterion fails, naming it with its value and threshold;
-/// * the errors of [`reconstruct`] on the translated cloud.
+/// * the errors of [`crate::reconstruct::reconstruct`] on the translated cloud.
 pub fn reconstruct_pipe(
     points: &[Point<3>],
     normals: Option<&[Point<3>]>,
     params: &PipeParams,
+) -> Result<Pipe> {
+    reconstruct_pipe_with(points, normals, params, &crate::progress::NoProgress)
+}
+
+/// [`reconstruct_pipe`], reporting its stages to `progress`: the normals, the local radius,
+/// and in each round the curve pipeline's stages on the translated cloud and the radius about
+/// the spine.
+///
+/// # Algorithm
+/// As [`reconstruct_pipe`] (paper §6); `progress` only observes, it never changes the result.
+///
+/// # Errors
+/// As [`reconstruct_pipe`].
+pub fn reconstruct_pipe_with(
+    points: &[Point<3>],
+    normals: Option<&[Point<3>]>,
+    params: &PipeParams,
+    progress: &dyn crate::progress::Progress,
 ) -> Result<Pipe> {
     validate_finite(points)?;
     if points.len() < MIN_POINTS {
@@ -309,7 +327,7 @@ pub fn reconstruct_pipe(
         });
     }
     let frame = crate::frame::local_frame(points)?;
-    let mut pipe = pipe_in_frame(&frame.points, normals, params)?;
+    let mut pipe = pipe_in_frame(&frame.points, normals, params, progress)?;
     pipe.move_by(&frame.centre)?;
     Ok(pipe)
 }
@@ -319,14 +337,17 @@ fn pipe_in_frame(
     points: &[Point<3>],
     normals: Option<&[Point<3>]>,
     params: &PipeParams,
+    progress: &dyn crate::progress::Progress,
 ) -> Result<Pipe> {
     let bbox = Aabb::of(points).expect("non-empty");
+    progress.start("normals", 1);
     let index = NeighbourIndex::new(points)?;
     let (given, normals_estimated) = match normals {
         Some(n) => (normals::unit_normals(points.len(), n)?, false),
         None => (normals::estimate_normals(points, &index), true),
     };
     let mut inward = normals::orient_inward(points, &given, &index);
+    progress.finish();
     let mut criteria = Vec::new();
 
     let spread = tensor_spread(&inward);
@@ -335,7 +356,9 @@ fn pipe_in_frame(
         min_criterion("normal_spread", spread, MIN_NORMAL_SPREAD),
         || "the normals are (nearly) all parallel, as on a plane: there is no axis to find".into(),
     )?;
+    progress.start("local radius", 1);
     let local = radius::local_radius(points, &inward, &index);
+    progress.finish();
     let usable = local.estimates.len() as Real / local.patches.max(1) as Real;
     check(
         &mut criteria,
@@ -383,7 +406,7 @@ fn pipe_in_frame(
                 },
             )?;
         }
-        let rec = reconstruct(&translated, &params.spine).map_err(|e| match e {
+        let rec = reconstruct_with(&translated, &params.spine, progress).map_err(|e| match e {
             Error::NotCurveLike(why) => Error::NotAPipe {
                 criterion: "spine",
                 value: Real::NAN,
@@ -425,10 +448,12 @@ fn pipe_in_frame(
             curve: spine,
             ..rec
         };
+        progress.start("radius about the spine", 1);
         let feet = radius::spine_feet(points, rec.bspline());
         let foot_points: Vec<Point<3>> = feet.iter().map(|f| f.point).collect();
         spine::orient_towards(points, &mut inward, &foot_points);
         let (r_spine, se, used) = radius::spine_radius(&feet);
+        progress.finish();
         if params.radius.is_none() && r_spine.is_finite() && r_spine > 0.0 {
             // The last round's spine was fitted with the previous r; the reported radius
             // is the one about that spine, which the surface error below uses too.
