@@ -107,12 +107,12 @@ fuzz_target!(|input: Input| {
             let r = pipe.radius.value;
             assert!(r.is_finite() && r > 0.0, "radius {r}");
             assert!(pipe.radius.uncertainty.is_finite(), "{:?}", pipe.radius);
-            for s in &pipe.spine.samples {
+            for s in &pipe.spine.curve.samples {
                 bounds.assert_contains(s, "spine sample");
             }
             assert!(pipe
                 .spine
-                .curve()
+                .bspline()
                 .control_points()
                 .iter()
                 .flatten()
@@ -138,7 +138,8 @@ fuzz_target!(|input: Input| {
             assert!(mesh.vertices.iter().flatten().all(|c| c.is_finite()));
             let n = mesh.vertices.len() as u32;
             assert!(mesh.triangles.iter().flatten().all(|&i| i < n));
-            serde_json::to_string(&pipe.to_json(false)).expect("JSON of a pipe");
+            let json = cloudcurve::io::pipe_json::to_json(&pipe, Default::default());
+            serde_json::to_string(&json).expect("JSON of a pipe");
         }
         Err(e) => check_error(&e),
     }

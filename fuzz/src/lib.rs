@@ -172,20 +172,23 @@ pub fn check_reconstruction<const D: usize>(
     probes: &[u16],
 ) {
     let bounds = Bounds::around(input).expect("an accepted cloud is not empty");
-    assert_eq!(rec.input_points, input.len());
-    assert_eq!(rec.samples.len(), params.samples);
-    for s in &rec.samples {
+    assert_eq!(rec.cloud.input_points, input.len());
+    assert_eq!(rec.curve.samples.len(), params.samples);
+    for s in &rec.curve.samples {
         bounds.assert_contains(s, "sample");
     }
-    for p in &rec.thinning.points {
+    for p in &rec.cloud.thinning.points {
         assert!(p.iter().all(|c| c.is_finite()), "thin point {p:?}");
     }
-    assert!(rec.ordering.points.len() >= 2);
-    for p in &rec.ordering.points {
+    assert!(rec.curve.ordering.points.len() >= 2);
+    for p in &rec.curve.ordering.points {
         assert!(p.iter().all(|c| c.is_finite()), "ordered point {p:?}");
     }
-    let curve = rec.curve();
-    assert_eq!(curve.is_closed(), rec.closed);
+    let curve = rec.bspline();
+    assert_eq!(
+        curve.is_closed(),
+        rec.curve.closed && rec.curve.corners.is_empty()
+    );
     assert!(curve
         .control_points()
         .iter()
@@ -202,25 +205,27 @@ pub fn check_reconstruction<const D: usize>(
         let d = curve.derivative(u, 1);
         assert!(d.iter().all(|c| c.is_finite()), "derivative {d:?} at {u}");
     }
-    let fit = &rec.fit;
+    let fit = &rec.curve.fit;
     assert!(fit.max_error.is_finite() && fit.max_error >= 0.0);
     assert!(fit.rms_error.is_finite() && fit.rms_error >= 0.0);
     assert!(fit.mean_error.is_finite() && fit.mean_error >= 0.0);
     assert!(fit.parameters.iter().all(|u| u.is_finite()));
-    let p = &rec.params;
-    assert!(p.h.is_finite() && p.h > 0.0, "h = {}", p.h);
+    let p = &rec.curve.params;
+    let h = rec.cloud.params.h;
+    assert!(h.is_finite() && h > 0.0, "h = {h}");
     assert!(p.fit_tolerance.is_finite() && p.fit_tolerance >= 0.0);
     assert!(
         p.degree >= 1 && p.control_points > p.degree,
         "degree {} with {} control points (closed: {}, stored {})",
         p.degree,
         p.control_points,
-        rec.closed,
+        rec.curve.closed,
         curve.control_points().len()
     );
     // The JSON the CLI writes must be valid JSON.
     let mut json = Vec::new();
-    cloudcurve::io::result_json::write_json(rec, false, &mut json).expect("JSON of a result");
+    cloudcurve::io::result_json::write_json(rec, Default::default(), &mut json)
+        .expect("JSON of a result");
     serde_json::from_slice::<serde_json::Value>(&json).expect("valid JSON");
 }
 
@@ -452,22 +457,43 @@ impl Params {
     /// The parameters for a cloud of diagonal `diagonal`.
     pub fn resolve(&self, diagonal: Real) -> ReconstructParams {
         let d = ThinParams::default();
-        let thin = ThinParams::default().with_h0(self.h0.resolve(diagonal)).with_eps_h(self.eps_h.resolve(diagonal)).with_rho0(match self.rho0 {
+        let thin = ThinParams::default()
+            .with_h0(self.h0.resolve(diagonal))
+            .with_eps_h(self.eps_h.resolve(diagonal))
+            .with_rho0(match self.rho0 {
                 Share::Default => d.rho0,
                 Share::Fraction(v) => Real::from(v) / 65535.0,
                 Share::Raw(x) => x,
-            }).with_h_max(self.h_max.resolve(diagonal)).with_adaptive(self.adaptive).with_neighbourhood(if self.ball {
+            })
+            .with_h_max(self.h_max.resolve(diagonal))
+            .with_adaptive(self.adaptive)
+            .with_neighbourhood(if self.ball {
                 Neighbourhood::Ball
             } else {
                 Neighbourhood::Emst
-            }).with_weight(if self.gaussian {
+            })
+            .with_weight(if self.gaussian {
                 Weight::Gaussian
             } else {
                 Weight::Cubic
-            }).with_tolerance(self.tolerance.resolve(diagonal)).with_max_passes(usize::from(self.max_passes % 5)).with_min_neighbours(self.min_neighbours.map_or(d.min_neighbours, usize::from)).with_max_neighbours(self.max_neighbours.map_or(d.max_neighbours, usize::from)).with_work_points(self
-                .work_points
-                .map_or(d.work_points, |w| usize::from(w % 400)));
-        ReconstructParams::default().with_thin(thin).with_order_h(self.order_h.resolve(diagonal)).with_seed(self.seed).with_degree(self.degree.map_or(2, |p| usize::from(p % 7))).with_control_points(self.control_points.map(usize::from)).with_fit_tolerance(self.fit_tolerance.resolve(diagonal)).with_closed(self.closed).with_samples(self.samples.map_or(50, |s| usize::from(s % 600)))
+            })
+            .with_tolerance(self.tolerance.resolve(diagonal))
+            .with_max_passes(usize::from(self.max_passes % 5))
+            .with_min_neighbours(self.min_neighbours.map_or(d.min_neighbours, usize::from))
+            .with_max_neighbours(self.max_neighbours.map_or(d.max_neighbours, usize::from))
+            .with_work_points(
+                self.work_points
+                    .map_or(d.work_points, |w| usize::from(w % 400)),
+            );
+        ReconstructParams::default()
+            .with_thin(thin)
+            .with_order_h(self.order_h.resolve(diagonal))
+            .with_seed(self.seed)
+            .with_degree(self.degree.map_or(2, |p| usize::from(p % 7)))
+            .with_control_points(self.control_points.map(usize::from))
+            .with_fit_tolerance(self.fit_tolerance.resolve(diagonal))
+            .with_closed(self.closed)
+            .with_samples(self.samples.map_or(50, |s| usize::from(s % 600)))
     }
 }
 
@@ -491,6 +517,95 @@ pub fn run_reconstruct<const D: usize>(input: &ReconstructInput) {
             check_reconstruction(&points, &params, &rec, &input.probes);
             // The figure the CLI draws must render too.
             let svg = rec.figure_svg(&points, "fuzz");
+            assert!(svg.starts_with("<svg") || svg.starts_with("<?xml"));
+        }
+        Err(e) => check_error(&e),
+    }
+}
+
+/// The input of the `graph` target: a cloud (at most [`MAX_POINTS`] points, often two or
+/// three crossing or touching pieces) with the curve parameters and the network's own.
+#[derive(Debug, Clone, Arbitrary)]
+pub struct GraphInput {
+    /// The cloud (with [`Coords::Curve`], shapes 6 and 7 are a figure eight and two pieces).
+    pub cloud: Cloud,
+    /// A second cloud laid over the first (crossings, junctions, touching ends).
+    pub overlay: Option<Cloud>,
+    /// The curve parameters.
+    pub params: Params,
+    /// `min_part`.
+    pub min_part: Option<u8>,
+    /// `max_turn_degrees`: `None` = default, else any `f64`.
+    pub max_turn: Option<f64>,
+    /// `spur_factor`: `None` = default, else any `f64`.
+    pub spur_factor: Option<f64>,
+}
+
+/// Runs the network reconstruction on the input in `D` dimensions and checks the outcome:
+/// no panic; on `Ok` every curve inside the generous box, finite control points, each input
+/// point in at most one curve or the noise, nodes inside the box naming existing curves,
+/// the JSON (with and without the per-point arrays) valid and the SVG rendered; on `Err` a
+/// message.
+pub fn run_graph<const D: usize>(input: &GraphInput) {
+    use cloudcurve::graph::{reconstruct_graph, GraphParams};
+    let mut points = input.cloud.points::<D>();
+    if let Some(o) = &input.overlay {
+        let more = o.points::<D>();
+        let room = MAX_POINTS.saturating_sub(points.len());
+        points.extend(more.into_iter().take(room));
+    }
+    let mut params =
+        GraphParams::default().with_reconstruct(input.params.resolve(diagonal(&points)));
+    if let Some(m) = input.min_part {
+        params.min_part = usize::from(m);
+    }
+    if let Some(t) = input.max_turn {
+        params.max_turn_degrees = t;
+    }
+    if let Some(s) = input.spur_factor {
+        params.spur_factor = s;
+    }
+    match reconstruct_graph(&points, &params) {
+        Ok(g) => {
+            let bounds = Bounds::around(&points).expect("an accepted cloud is not empty");
+            let mut seen = vec![false; points.len()];
+            for c in &g.curves {
+                for s in &c.curve.samples {
+                    bounds.assert_contains(s, "network sample");
+                }
+                let curve = c.curve.bspline();
+                assert!(curve
+                    .control_points()
+                    .iter()
+                    .flatten()
+                    .all(|x| x.is_finite()));
+                let knots = curve.knots();
+                assert!(knots.windows(2).all(|w| w[0] <= w[1]), "knots {knots:?}");
+                assert_eq!(c.half_thickness.len(), c.curve.samples.len());
+                for &i in &c.point_indices {
+                    assert!(
+                        !std::mem::replace(&mut seen[i as usize], true),
+                        "point {i} twice"
+                    );
+                }
+            }
+            for &i in &g.noise {
+                assert!(
+                    !std::mem::replace(&mut seen[i as usize], true),
+                    "noise {i} twice"
+                );
+            }
+            for n in &g.nodes {
+                bounds.assert_contains(&n.position, "node");
+                assert!(n.curves.iter().all(|&(ci, _)| ci < g.curves.len()));
+            }
+            for per_point in [false, true] {
+                let mut json = Vec::new();
+                cloudcurve::io::graph_json::write_json(&g, &params, None, per_point, &mut json)
+                    .expect("JSON of a network");
+                serde_json::from_slice::<serde_json::Value>(&json).expect("valid JSON");
+            }
+            let svg = g.figure_svg(&points, "fuzz");
             assert!(svg.starts_with("<svg") || svg.starts_with("<?xml"));
         }
         Err(e) => check_error(&e),

@@ -706,3 +706,114 @@ fn pipe_is_total(seed: u64) -> bool {
 fn pipe_never_panics_on_small_random_surfaces() {
     for_seeds("pipes", 150 * rounds() as u64, true, pipe_is_total);
 }
+
+/// A small random network: one to three thick segments or arcs at random places and
+/// directions (crossing, touching, apart), 0–300 points in all, at a random scale and
+/// offset; or a random cloud.
+fn random_network<const D: usize>(rng: &mut Rng) -> Vec<Point<D>> {
+    if rng.below(4) == 0 {
+        return random_cloud::<D>(rng);
+    }
+    let pieces = 1 + rng.below(3);
+    let n = rng.below(301);
+    let scale = [1.0, 1e6, 1e-6, 1e12][rng.below(4)];
+    let offset = [0.0, 1e9, -3e6][rng.below(3)];
+    let thick = [0.0, 0.02, 0.1, 0.4][rng.below(4)];
+    let shapes: Vec<(Point<D>, Point<D>, bool)> = (0..pieces)
+        .map(|_| {
+            let a: Point<D> = std::array::from_fn(|_| rng.range(-1.0, 1.0));
+            let b: Point<D> = std::array::from_fn(|_| rng.range(-1.0, 1.0));
+            (a, b, rng.below(2) == 0)
+        })
+        .collect();
+    (0..n)
+        .map(|i| {
+            let (a, b, bent) = shapes[i % pieces];
+            let t = rng.uniform();
+            let p: Point<D> = std::array::from_fn(|k| {
+                let bend = if bent && k == 1 {
+                    (t * 3.0).sin() * 0.3
+                } else {
+                    0.0
+                };
+                a[k] + t * (b[k] - a[k]) + bend + thick * rng.range(-1.0, 1.0)
+            });
+            p.map(|c| c * scale + offset)
+        })
+        .collect()
+}
+
+fn graph_is_total<const D: usize>(seed: u64) -> bool {
+    use cloudcurve::graph::{reconstruct_graph, GraphParams};
+    let mut rng = Rng::new(seed ^ 0x6a4a);
+    let pts = random_network::<D>(&mut rng);
+    let d = generous_box(&pts).map_or(1.0, |(lo, hi)| {
+        (0..D).map(|k| (hi[k] - lo[k]).powi(2)).sum::<f64>().sqrt() / 3.0
+    });
+    let mut params = GraphParams::default().with_reconstruct(random_params(&mut rng, seed, d));
+    if rng.below(3) == 0 {
+        params.min_part = rng.below(40);
+        params.max_turn_degrees = [40.0, 0.0, 179.0, 180.0, -5.0, f64::NAN][rng.below(6)];
+        params.spur_factor = [3.0, 0.0, 0.5, 100.0, f64::INFINITY, -1.0][rng.below(6)];
+    }
+    match reconstruct_graph(&pts, &params) {
+        Ok(g) => {
+            let b = generous_box(&pts).unwrap();
+            let mut seen = vec![false; pts.len()];
+            for c in &g.curves {
+                for s in &c.curve.samples {
+                    assert_inside(&b, s, "network sample");
+                }
+                let curve = c.curve.bspline();
+                assert!(curve
+                    .control_points()
+                    .iter()
+                    .flatten()
+                    .all(|x| x.is_finite()));
+                assert_eq!(c.half_thickness.len(), c.curve.samples.len());
+                assert!(c.point_indices.windows(2).all(|w| w[0] < w[1]));
+                for &i in &c.point_indices {
+                    assert!(
+                        !std::mem::replace(&mut seen[i as usize], true),
+                        "point {i} twice"
+                    );
+                }
+            }
+            for &i in &g.noise {
+                assert!(
+                    !std::mem::replace(&mut seen[i as usize], true),
+                    "noise {i} twice"
+                );
+            }
+            for n in &g.nodes {
+                assert_inside(&b, &n.position, "node");
+                assert!(n.curves.iter().all(|&(ci, _)| ci < g.curves.len()));
+            }
+            for per_point in [false, true] {
+                let v = cloudcurve::io::graph_json::to_json(&g, &params, None, per_point);
+                assert_eq!(v["curves"].as_array().map(Vec::len), Some(g.curves.len()));
+            }
+            true
+        }
+        Err(e) => {
+            assert!(!e.to_string().trim().is_empty());
+            false
+        }
+    }
+}
+
+#[test]
+fn graph_never_panics_on_small_random_networks() {
+    for_seeds(
+        "2D networks",
+        600 * rounds() as u64,
+        true,
+        graph_is_total::<2>,
+    );
+    for_seeds(
+        "3D networks",
+        300 * rounds() as u64,
+        true,
+        graph_is_total::<3>,
+    );
+}
