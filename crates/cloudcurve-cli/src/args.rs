@@ -150,6 +150,10 @@ pub struct ReconstructArgs {
     /// Force an open curve.
     #[arg(long, help_heading = "Ordering and fit")]
     pub open: bool,
+    /// Keep the curve of the working subset: do not refine it with every kept point (by
+    /// default a cloud of at least twice --work-points points is, docs/METHOD.md §2.8c).
+    #[arg(long, help_heading = "Ordering and fit")]
+    pub no_refine: bool,
     /// Fit one smooth curve: do not look for sharp corners (by default a corner, where the
     /// curve turns by at least --corner-angle within about a thickness, is kept sharp and
     /// listed in the JSON's "corners").

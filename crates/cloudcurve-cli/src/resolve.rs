@@ -26,6 +26,9 @@ pub fn reconstruct_params(a: &ReconstructArgs) -> Result<ReconstructParams> {
     if a.no_corners {
         p.corners.enabled = false;
     }
+    if a.no_refine {
+        p.refine = false;
+    }
     if let Some(x) = a.corner_angle {
         p.corners.min_angle_deg = x;
     }

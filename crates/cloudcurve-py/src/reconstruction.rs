@@ -442,6 +442,10 @@ fn run<const D: usize>(
 ///     ``Reconstruction.corners`` lists them. ``False`` fits one smooth curve.
 /// corner_angle : float
 ///     Smallest turning angle of a corner, in degrees, in (0, 180).
+/// refine : bool
+///     Refine the curve with every kept point when the cloud has at least twice
+///     ``work_points`` points (not in the paper; docs/METHOD.md §2.8c). ``False`` keeps the
+///     curve of the working subset.
 ///
 /// Returns
 /// -------
@@ -468,14 +472,14 @@ fn run<const D: usize>(
         passes = 2, min_neighbours = 12, max_neighbours = 3000, work_points = 10000, h = None,
         degree = 2, control_points = None, fit_tolerance = None, closed = None, samples = 1000,
         seed = 0, component = None, keep_outliers = false, outlier_k = 8, outlier_factor = 4.0,
-        outlier_local_factor = 4.0, corners = true, corner_angle = 30.0
+        outlier_local_factor = 4.0, corners = true, corner_angle = 30.0, refine = true
     ),
     text_signature = "(points, *, h0=None, eps_h=None, rho0=None, h_max=None, fixed_h=False, \
         neighbourhood='emst', weight='cubic', tolerance=None, passes=2, min_neighbours=12, \
         max_neighbours=3000, work_points=10000, h=None, degree=2, control_points=None, \
         fit_tolerance=None, closed=None, samples=1000, seed=0, component=None, \
         keep_outliers=False, outlier_k=8, outlier_factor=4.0, outlier_local_factor=4.0, \
-        corners=True, corner_angle=30.0)"
+        corners=True, corner_angle=30.0, refine=True)"
 )]
 pub fn reconstruct(
     py: Python<'_>,
@@ -506,6 +510,7 @@ pub fn reconstruct(
     outlier_local_factor: f64,
     corners: bool,
     corner_angle: f64,
+    refine: bool,
 ) -> PyResult<PyReconstruction> {
     let mut params = params_from_keywords(
         h0,
@@ -538,6 +543,7 @@ pub fn reconstruct(
     params.corners = CornerParams::default()
         .with_enabled(corners)
         .with_min_angle_deg(corner_angle);
+    params.refine = refine;
     params
         .corners
         .validate()
@@ -583,6 +589,7 @@ pub fn _reconstruct_defaults<'py>(py: Python<'py>) -> PyResult<Bound<'py, PyAny>
         "outlier_local_factor": p.outliers.local_factor,
         "corners": p.corners.enabled,
         "corner_angle": p.corners.min_angle_deg,
+        "refine": p.refine,
     });
     json_to_py(py, &v)
 }

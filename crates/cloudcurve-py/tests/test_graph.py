@@ -99,8 +99,9 @@ def test_signature_defaults_are_the_library_defaults():
     sig = inspect.signature(cloudcurve.graph)
     got = {k: v.default for k, v in sig.parameters.items() if k != "points"}
     want = dict(cloudcurve._native._reconstruct_defaults())
-    # A network's curves are fitted smooth: no component, closed or corner keywords.
-    del want["component"], want["closed"], want["corners"], want["corner_angle"]
+    # A network's curves are fitted smooth and not refined with every point: no component,
+    # closed, corner or refine keywords.
+    del want["component"], want["closed"], want["corners"], want["corner_angle"], want["refine"]
     want.update(cloudcurve._native._graph_defaults())
     assert got == want
 

@@ -6,6 +6,7 @@
 //! cargo run --release -p cloudcurve --example quality_table -- 100000  # other sizes
 //! SEED=3 cargo run --release -p cloudcurve --example quality_table      # another seed
 //! OUTLIERS=0.02 cargo run --release -p cloudcurve --example quality_table # 2% uniform outliers
+//! NO_REFINE=1 cargo run --release -p cloudcurve --example quality_table -- 100000 # without the refinement with every point
 //! ```
 
 use cloudcurve::generate::{curve2, tube3, GenerateParams, Shape2, Shape3, Synthetic, Thickness};
@@ -54,6 +55,9 @@ fn row<const D: usize>(
     }
     if std::env::var_os("KEEP_OUTLIERS").is_some() {
         params.outliers.enabled = false;
+    }
+    if std::env::var_os("NO_REFINE").is_some() {
+        params.refine = false;
     }
     if let Some(f) = env("LOCAL_FACTOR") {
         params.outliers.local_factor = f;

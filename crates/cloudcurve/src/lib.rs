@@ -47,7 +47,8 @@
 //! - [`ordering`]: the walk that orders a thin cloud and detects closed curves (§5).
 //! - [`bspline`]: least-squares B-splines, open with end interpolation or periodic.
 //! - [`reconstruct`]: the whole pipeline with automatic defaults and the refusals of clouds that
-//!   are not curve-like.
+//!   are not curve-like; [`frame`]: the working frame and the limits of double precision;
+//!   [`refine`]: the refinement of a large cloud's curve with every kept point.
 //! - [`pipe`]: pipe surfaces — radius, spine, tube mesh, surface error (§6).
 //! - [`generate`], [`metrics`]: seeded synthetic clouds with known centre curves, and how a
 //!   fit is judged against them.
@@ -108,6 +109,7 @@ pub mod plot;
 pub mod point;
 pub mod progress;
 pub mod reconstruct;
+pub mod refine;
 pub mod rng;
 mod setters;
 pub mod stats;

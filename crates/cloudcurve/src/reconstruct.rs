@@ -49,6 +49,9 @@ pub struct ReconstructParams {
     /// Sharp corners kept by a fit in pieces (not in the paper; on by default, see
     /// [`crate::corners`]).
     pub corners: CornerParams,
+    /// Refinement of the curve with every kept point when the thinning ran on a working
+    /// subset (not in the paper; on by default, see [`crate::refine`]).
+    pub refine: bool,
 }
 
 impl Default for ReconstructParams {
@@ -65,6 +68,7 @@ impl Default for ReconstructParams {
             component: None,
             outliers: OutlierParams::default(),
             corners: CornerParams::default(),
+            refine: true,
         }
     }
 }
@@ -81,6 +85,7 @@ crate::setters::with_setters!(ReconstructParams {
     with_component => component: Option<usize>,
     with_outliers => outliers: OutlierParams,
     with_corners => corners: CornerParams,
+    with_refine => refine: bool,
 });
 
 /// The values the cloud-wide stages used (outlier step, thinning, ordering radius), automatic
@@ -126,6 +131,9 @@ pub struct CurveParams {
     pub corners: bool,
     /// Smallest turning angle of a corner, in degrees.
     pub corner_angle_deg: Real,
+    /// Whether the curve was refined with every kept point (docs/METHOD.md §2.8c): then its
+    /// fit points are the refined stations.
+    pub refined: bool,
 }
 
 /// Wall time of each stage, in milliseconds.
@@ -518,6 +526,11 @@ pub fn reconstruct_with<const D: usize>(
     progress.start("B-spline fit", 1);
     let mut curve = fit_curve(&cloud, ordering, params)?;
     keep_corners(&mut curve, &cloud, &local, params)?;
+    progress.finish();
+    progress.start("refinement with every point", 1);
+    refine_with_every_point(&mut curve, &cloud, &local, params)?;
+    progress.finish();
+    progress.start("checks", 1);
     curve.half_thickness = half_thickness_of(&curve.samples, &local, &cloud.kept);
     check_not_too_thick(&cloud, &curve)?;
     curve.support = check_supported(&cloud, &curve, &local)?;
@@ -538,6 +551,64 @@ pub fn reconstruct_with<const D: usize>(
             diagnostics: t_diag,
         },
     })
+}
+
+/// The refinement with every point runs from this many times `work_points` kept points. Just
+/// above `work_points` the subset holds nearly every point and a station's window no more
+/// points than an MLS neighbourhood (measured at 1.02 × 10⁴ points: the mean distance 0.04 →
+/// 0.06 r on some families); from twice that it is better on every family of the accuracy
+/// table (at 2 × 10⁴: 0.045–0.067 → 0.031–0.039 r).
+pub const REFINE_FROM: usize = 2;
+
+/// Stage 5b (docs/METHOD.md §2.8c, not in the paper): when the thinning ran on a working
+/// subset (at least [`REFINE_FROM`] × `work_points` kept points), the smooth curve is refined by a local
+/// regression over every kept point ([`crate::refine`]) and fitted again through the refined
+/// stations. Skipped for a curve with corners (its pieces are fitted apart) and with
+/// [`ReconstructParams::refine`] off.
+///
+/// # Errors
+/// The fit's errors.
+fn refine_with_every_point<const D: usize>(
+    curve: &mut CurveResult<D>,
+    cloud: &CloudResult<D>,
+    local: &[Point<D>],
+    params: &ReconstructParams,
+) -> Result<()> {
+    if !params.refine
+        || cloud.kept.len() < REFINE_FROM * cloud.thinning.params.work_points
+        || !curve.corners.is_empty()
+    {
+        return Ok(());
+    }
+    let kept_points = cloud.kept.gather(local);
+    let stations =
+        crate::refine::refine_stations(curve.bspline(), curve.closed, &kept_points, cloud.params.h);
+    let refined: Vec<Real> = stations
+        .iter()
+        .filter(|s| s.refined)
+        .map(|s| s.standard_error)
+        .collect();
+    if refined.len() * 2 < stations.len() || stations.len() < 2 * (params.degree + 1) {
+        return Ok(());
+    }
+    let positions: Vec<Point<D>> = stations.iter().map(|s| s.position).collect();
+    let tolerance = 2.0 * crate::stats::median_or(&refined, 0.0);
+    let fit_params = FitParams::default()
+        .with_degree(params.degree)
+        .with_control_points(params.control_points)
+        .with_tolerance(tolerance)
+        .with_closed(curve.closed)
+        .with_max_control_points(Some((positions.len() / 2).max(params.degree + 1)))
+        .with_criterion(ToleranceCriterion::Rms);
+    let fitted = fit(&positions, &fit_params)?;
+    curve.samples = fitted.curve.sample(params.samples);
+    curve.params.control_points = fitted.control_points;
+    curve.params.degree = fitted.curve.degree();
+    curve.params.fit_tolerance = tolerance;
+    curve.params.refined = true;
+    curve.ordering.fit_points = positions;
+    curve.fit = fitted;
+    Ok(())
 }
 
 /// Points near the curve, within [`SUPPORT_DISTANCE`] × the cloud's half-thickness (or
@@ -885,6 +956,7 @@ pub(crate) fn fit_curve_of<const D: usize>(
             samples: params.samples,
             corners: params.corners.enabled,
             corner_angle_deg: params.corners.min_angle_deg,
+            refined: false,
         },
         ordering,
         fit: fitted,

@@ -244,3 +244,42 @@ fn without_the_outlier_step_2_percent_outliers_pull_the_curve_away() {
         "only {strayed} of 5 strayed without the outlier step"
     );
 }
+
+/// Every point counts (docs/METHOD.md §2.8c): at 10⁵ points the refinement with every kept
+/// point brings the mean distance of the generated sine and spiral, constant and 3× varying
+/// thickness, to at most 0.03 r (the subset alone: 0.037–0.052 r), and never makes it worse
+/// than the subset's curve.
+#[test]
+fn a_hundred_thousand_points_give_a_curve_within_three_hundredths_of_r() {
+    for thickness in [Thickness::Constant, Thickness::Varying { ratio: 3.0 }] {
+        for shape in [Shape2::Sine, Shape2::Spiral] {
+            let syn = curve2(shape, &params(100_000, thickness)).unwrap();
+            let r = syn.mean_half_thickness;
+            let truth = supported_span(&syn.centre, syn.closed, &syn.points);
+            let mean = |refine: bool| {
+                let p = ReconstructParams::default().with_refine(refine);
+                let rec = reconstruct(&syn.points, &p).unwrap();
+                let c =
+                    compare_polylines(&rec.curve.samples, rec.curve.closed, truth, syn.closed, r);
+                (c.mean_distance / r, c.hausdorff / r)
+            };
+            let (every, every_h) = mean(true);
+            let (subset, _) = mean(false);
+            eprintln!(
+                "{} {thickness:?}: mean {every:.3} r (subset only {subset:.3} r), Hausdorff {every_h:.3} r",
+                syn.name
+            );
+            assert!(
+                every <= 0.03,
+                "{} {thickness:?}: mean {every:.3} r",
+                syn.name
+            );
+            assert!(every < subset, "{} {thickness:?}", syn.name);
+            assert!(
+                every_h < 0.6,
+                "{} {thickness:?}: Hausdorff {every_h:.3} r",
+                syn.name
+            );
+        }
+    }
+}

@@ -556,6 +556,7 @@ def reconstruct(
     outlier_local_factor: float = 4.0,
     corners: bool = True,
     corner_angle: float = 30.0,
+    refine: bool = True,
 ) -> Reconstruction:
     """Reconstructs a B-spline curve from a thick 2D or 3D point cloud (Lee 2000, §2–§5).
 
