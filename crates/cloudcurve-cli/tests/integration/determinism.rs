@@ -70,3 +70,19 @@ fn generated_helix_is_byte_identical_on_one_and_two_threads() {
     );
     same_bytes_with_one_and_two_threads(&d, "helix.xyz");
 }
+
+#[test]
+fn a_refined_cloud_is_byte_identical_on_one_and_two_threads() {
+    // 30,000 points: the working subset and the refinement with every point both run.
+    let d = Dir::new("refined");
+    run(
+        &[
+            "generate", "spiral", "-n", "30000", "--seed", "4", "-o", "big.xyz", "-q",
+        ],
+        d.root(),
+        "2",
+    );
+    same_bytes_with_one_and_two_threads(&d, "big.xyz");
+    let v: serde_json::Value = serde_json::from_slice(&d.read("t1.json")).unwrap();
+    assert_eq!(v["parameters"]["refined"], true);
+}
