@@ -52,10 +52,7 @@ fn row<const D: usize>(syn: &Synthetic<D>, n: usize, thick: &str) {
 
 fn main() {
     let sizes = common::sizes_from_args(&[10_000, 100_000]);
-    let seed: u64 = std::env::var("SEED")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(7);
+    let seed = common::seed_from_env(7);
     println!("| shape | n | thickness | subset only: mean / r | Hausdorff / r | seconds | every point: mean / r | Hausdorff / r | seconds |");
     println!("|---|---|---|---|---|---|---|---|---|");
     for &n in &sizes {

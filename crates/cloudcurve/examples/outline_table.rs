@@ -19,10 +19,7 @@ use cloudcurve::reconstruct::{reconstruct, ReconstructParams};
 mod common;
 fn main() {
     let sizes = common::sizes_from_args(&[1000, 10_000]);
-    let seed: u64 = std::env::var("SEED")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(7);
+    let seed = common::seed_from_env(7);
     println!("| outline | n | noise | closed true/got | Hausdorff / w | coverage (w) | worst corner distance / w | corners found / true | invented | worst angle error (°) |");
     println!("|---|---|---|---|---|---|---|---|---|---|");
     for outline in Outline::ALL {

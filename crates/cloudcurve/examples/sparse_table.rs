@@ -22,10 +22,7 @@ use cloudcurve::reconstruct::{reconstruct, ReconstructParams};
 mod common;
 fn main() {
     let sizes = common::sizes_from_args(&[150, 300, 600]);
-    let seed: u64 = std::env::var("SEED")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(7);
+    let seed = common::seed_from_env(7);
     let summary_only = std::env::var("SUMMARY").is_ok();
     let mut params = ReconstructParams::default();
     params.thin.thick_retry = std::env::var("NO_RETRY").is_err();

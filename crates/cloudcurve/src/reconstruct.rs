@@ -664,12 +664,34 @@ fn check_polyline_supported<const D: usize>(
             .map(|(p, _)| p)
             .collect();
     }
-    let sample = crate::subset::working_subset(&kept_points, HALF_THICKNESS_POINTS);
-    let points = sample.gather(&kept_points);
-    let w = t.half_thickness.max(t.spacing);
-    let distance = SUPPORT_DISTANCE * w;
-    let reach = cloud.params.h.max(distance);
-    let s = crate::metrics::support(polyline, closed, &points, distance, reach);
+    let (distance, reach) = support_scales(cloud);
+    judge_support(polyline, closed, &kept_points, distance, reach)
+}
+
+/// The two distances of the support check: a kept point is near the curve within
+/// [`SUPPORT_DISTANCE`] × the thinning's half-thickness (at least the spacing), and supports
+/// a stretch of it within the ordering radius `h` (at least that distance).
+pub(crate) fn support_scales<const D: usize>(cloud: &CloudResult<D>) -> (Real, Real) {
+    let t = &cloud.thinning;
+    let distance = SUPPORT_DISTANCE * t.half_thickness.max(t.spacing);
+    (distance, cloud.params.h.max(distance))
+}
+
+/// The [`crate::metrics::Support`] of the curve through `polyline` by `points` (through a
+/// subsample of about [`HALF_THICKNESS_POINTS`]), refused below [`MIN_POINTS_NEAR`] or
+/// [`MIN_CURVE_COVERED`].
+///
+/// # Errors
+/// [`NotCurveLike::Unsupported`].
+pub(crate) fn judge_support<const D: usize>(
+    polyline: &[Point<D>],
+    closed: bool,
+    points: &[Point<D>],
+    distance: Real,
+    reach: Real,
+) -> Result<crate::metrics::Support> {
+    let sample = crate::subset::working_subset(points, HALF_THICKNESS_POINTS);
+    let s = crate::metrics::support(polyline, closed, &sample.gather(points), distance, reach);
     if s.points_near < MIN_POINTS_NEAR || s.curve_covered < MIN_CURVE_COVERED {
         return Err(NotCurveLike::Unsupported {
             points_near: s.points_near,

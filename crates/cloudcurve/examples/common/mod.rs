@@ -12,3 +12,13 @@ pub fn sizes_from_args(default: &[usize]) -> Vec<usize> {
         sizes
     }
 }
+
+/// The seed from the environment variable `SEED`, or `default` when it is unset or not a
+/// number. (Each example compiles this module on its own; not all of them read a seed.)
+#[allow(dead_code)]
+pub fn seed_from_env(default: u64) -> u64 {
+    std::env::var("SEED")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(default)
+}

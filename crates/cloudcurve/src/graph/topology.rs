@@ -135,10 +135,8 @@ fn check_supported<const D: usize>(
     noise: &[u32],
     curves: &mut [GraphCurve<D>],
 ) -> Result<()> {
-    use crate::reconstruct::{MIN_CURVE_COVERED, MIN_POINTS_NEAR, SUPPORT_DISTANCE};
-    let t = &cloud.thinning;
-    let distance = SUPPORT_DISTANCE * t.half_thickness.max(t.spacing);
-    let reach = cloud.params.h.max(distance);
+    use crate::reconstruct::{judge_support, support_scales, MIN_POINTS_NEAR};
+    let (distance, reach) = support_scales(cloud);
     let kept = cloud.kept.len().max(1);
     let near_any = 1.0 - noise.len() as Real / kept as Real;
     if near_any < MIN_POINTS_NEAR {
@@ -152,24 +150,8 @@ fn check_supported<const D: usize>(
     }
     for c in curves.iter_mut() {
         let own: Vec<Point<D>> = c.point_indices.iter().map(|&i| local[i as usize]).collect();
-        let sample = working_subset(&own, crate::reconstruct::HALF_THICKNESS_POINTS);
-        let s = crate::metrics::support(
-            &c.curve.bspline().sample(crate::metrics::SUPPORT_SAMPLES),
-            c.curve.closed,
-            &sample.gather(&own),
-            distance,
-            reach,
-        );
-        if s.points_near < MIN_POINTS_NEAR || s.curve_covered < MIN_CURVE_COVERED {
-            return Err(NotCurveLike::Unsupported {
-                points_near: s.points_near,
-                distance,
-                curve_covered: s.curve_covered,
-                reach,
-            }
-            .into());
-        }
-        c.curve.support = s;
+        let dense = c.curve.bspline().sample(crate::metrics::SUPPORT_SAMPLES);
+        c.curve.support = judge_support(&dense, c.curve.closed, &own, distance, reach)?;
     }
     Ok(())
 }
