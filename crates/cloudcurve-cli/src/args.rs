@@ -26,6 +26,9 @@ pub fn command() -> clap::Command {
         })
         .mut_subcommand("pipe", |c| with_defaults(c, &resolve::pipe_defaults()))
         .mut_subcommand("graph", |c| with_defaults(c, &resolve::graph_defaults()))
+        .mut_subcommand("revolve", |c| {
+            with_defaults(c, &resolve::revolve_defaults())
+        })
 }
 
 /// Appends ` [default: VALUE]` to the help of each flag `(id, VALUE)` of `defaults`, as clap
@@ -90,6 +93,20 @@ pub enum Command {
         INPUT: 6 columns x y z nx ny nz (or PLY with nx ny nz); normals may point in or out,\n  \
         with any mix of signs. Without normals they are estimated by local PCA.")]
     Pipe(PipeArgs),
+    /// Reconstruct a surface of revolution or a helical surface from points with normals:
+    /// axis, pitch, profile curve and the rebuilt surface (the paper's Fig. 1); refuses a
+    /// plane, a sphere or a free-form surface (exit status 2).
+    #[command(after_help = "EXAMPLES:\n  \
+        cloudcurve generate surface --shape vase -n 20000 -o vase.xyz\n  \
+        cloudcurve revolve vase.xyz -o vase.json --svg vase.svg --mesh vase.stl\n  \
+        cloudcurve revolve screw.ply -o screw.json --cad screw.step --cad screw.igs\n  \
+        cloudcurve revolve part.xyz -o part.json --kind revolution --profile-cad profile.dxf\n\n\
+        INPUT: 6 columns x y z nx ny nz (or PLY with nx ny nz); normals of any sign. Without\n  \
+        normals they are estimated by local PCA. A scan of part of the way round is fine.\n\n\
+        OUTPUT: the axis (point, direction, reference), the pitch (translation per radian;\n  \
+        0 for a surface of revolution) and the profile (rho, z) in the half-plane of the\n  \
+        reference, z along the direction from the axis point.")]
+    Revolve(RevolveArgs),
     /// Reconstruct every curve of a cloud as a network: curves, their free ends, junctions
     /// and crossings; write the network as JSON.
     #[command(
@@ -404,6 +421,59 @@ pub struct PipeArgs {
     /// Also write the arrays with one entry per kept input point: `thin_points` (where each
     /// point moved to) and `thin_indices` (which input point each is). Left out by default:
     /// at 10⁶ points they are most of a 65 MB document.
+    #[arg(long)]
+    pub per_point: bool,
+    /// Add per-stage wall times to the JSON (makes the output differ between runs).
+    #[arg(long)]
+    pub timings: bool,
+    /// Print nothing on success.
+    #[arg(short, long)]
+    pub quiet: bool,
+}
+
+/// Flags of `cloudcurve revolve`.
+#[derive(Debug, Args)]
+pub struct RevolveArgs {
+    /// Input: .xyz/.txt/.csv/.asc/.pts with 6 columns x y z nx ny nz or 3 (normals estimated),
+    /// or .ply; `-` reads standard input.
+    pub input: PathBuf,
+    /// Output JSON (`cloudcurve-revolve`), written atomically.
+    #[arg(short, long)]
+    pub output: PathBuf,
+    /// Also write an SVG figure: the half-plane cloud with the fitted profile (Fig. 1(b)) and
+    /// the rebuilt surface from three views.
+    #[arg(long, value_name = "FIG.svg")]
+    pub svg: Option<PathBuf>,
+    /// Also write the rebuilt surface as a mesh: .obj, .ply or .stl (binary); repeat for
+    /// several files.
+    #[arg(long, value_name = "S.obj|ply|stl")]
+    pub mesh: Vec<PathBuf>,
+    /// Also write the rebuilt surface for CAD, format by extension: .igs/.iges (IGES 120
+    /// surface of revolution, or 128 B-spline surface when helical), .step/.stp (STEP
+    /// SURFACE_OF_REVOLUTION or B_SPLINE_SURFACE_WITH_KNOTS); repeat for several files.
+    #[arg(long, value_name = "S.igs|step")]
+    pub cad: Vec<PathBuf>,
+    /// Also write the profile curve, placed in its half-plane in space, for CAD: .dxf, .igs
+    /// or .step, as the curve exports; repeat for several files.
+    #[arg(long, value_name = "FILE.dxf|igs|step")]
+    pub profile_cad: Vec<PathBuf>,
+    /// The kind of surface: revolution or helical [default: decided from the points].
+    #[arg(long, value_parser = ["revolution", "helical"])]
+    pub kind: Option<String>,
+    /// Points used to refine the axis and pitch (a seeded sample when there are more).
+    #[arg(long, value_name = "N")]
+    pub refine_points: Option<usize>,
+    /// Refuse input files with more points than this (a guard against absurd inputs).
+    #[arg(long, value_name = "N")]
+    pub max_points: Option<usize>,
+    /// Seed of every random choice.
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Mesh steps per turn about the axis.
+    #[arg(long)]
+    pub segments: Option<usize>,
+    /// Also write the arrays with one entry per input point: `profile_cloud` (each point in
+    /// the half-plane) and `angles`.
     #[arg(long)]
     pub per_point: bool,
     /// Add per-stage wall times to the JSON (makes the output differ between runs).

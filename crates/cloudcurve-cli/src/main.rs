@@ -42,6 +42,7 @@ fn run(cli: args::Cli) -> anyhow::Result<ExitCode> {
         args::Command::Generate(a) => commands::generate::run(&a),
         args::Command::Pipe(a) => commands::pipe::run(&a),
         args::Command::Graph(a) => commands::graph::run(&a),
+        args::Command::Revolve(a) => commands::revolve::run(&a),
     }?;
     Ok(ExitCode::SUCCESS)
 }

@@ -5,12 +5,13 @@
 //! the flags given change them. The `*_defaults` functions render those same values for the
 //! help (`[default: …]`), so the help cannot disagree with what a run uses.
 
-use crate::args::{GraphArgs, PipeArgs, PipelineArgs, ReconstructArgs};
+use crate::args::{GraphArgs, PipeArgs, PipelineArgs, ReconstructArgs, RevolveArgs};
 use anyhow::{anyhow, Result};
 use cloudcurve::graph::GraphParams;
 use cloudcurve::io::ReadOptions;
 use cloudcurve::pipe::{PipeParams, DEFAULT_MESH_SEGMENTS};
 use cloudcurve::reconstruct::ReconstructParams;
+use cloudcurve::revolve::{Kind, RevolveParams};
 
 /// Builds the pipeline parameters from the `reconstruct` flags.
 pub fn reconstruct_params(a: &ReconstructArgs) -> Result<ReconstructParams> {
@@ -210,6 +211,38 @@ pub fn pipe_defaults() -> Vec<(&'static str, String)> {
         ("max_points", ReadOptions::default().max_points.to_string()),
         ("seed", PipeParams::default().spine.seed.to_string()),
         ("segments", DEFAULT_MESH_SEGMENTS.to_string()),
+    ]
+}
+
+/// Mesh steps per turn of the `revolve` surface.
+pub const DEFAULT_REVOLVE_SEGMENTS: usize = 96;
+
+/// The library's parameters of `revolve`.
+pub fn revolve_params(a: &RevolveArgs) -> RevolveParams {
+    let mut p = RevolveParams::default();
+    if let Some(x) = a.seed {
+        p = p.with_seed(x);
+    }
+    if let Some(n) = a.refine_points {
+        p = p.with_refine_points(n);
+    }
+    p.with_kind(match a.kind.as_deref() {
+        Some("revolution") => Some(Kind::Revolution),
+        Some("helical") => Some(Kind::Helical),
+        _ => None,
+    })
+}
+
+/// The library's value of every `revolve` flag that has one, by clap id.
+pub fn revolve_defaults() -> Vec<(&'static str, String)> {
+    vec![
+        ("max_points", ReadOptions::default().max_points.to_string()),
+        ("seed", RevolveParams::default().profile.seed.to_string()),
+        ("segments", DEFAULT_REVOLVE_SEGMENTS.to_string()),
+        (
+            "refine_points",
+            RevolveParams::default().refine_points.to_string(),
+        ),
     ]
 }
 

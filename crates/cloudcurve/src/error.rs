@@ -96,6 +96,25 @@ pub enum Error {
         /// What the failure means for the input.
         reason: String,
     },
+    /// The surface points do not describe one kinematic surface (a surface of revolution or a
+    /// helical surface, paper §1, Fig. 1): a plane or a sphere (every axis through its centre
+    /// fits: no unique one), or a free-form surface (its normals belong to no linear
+    /// complex, or its points moved into the half-plane are not a curve). `criterion` names
+    /// the case: `plane`, `sphere`, `free_form` or `profile`.
+    #[error("not a surface of revolution or helical surface: {}", not_a_pipe(criterion, *value, *bound, *threshold, reason))]
+    NotKinematic {
+        /// The case (`plane`, `sphere`, `free_form`, `profile`).
+        criterion: &'static str,
+        /// Its measured value (NaN for `profile`, whose reason carries the curve pipeline's
+        /// refusal).
+        value: Real,
+        /// Which side of the threshold the value had to stay on.
+        bound: Option<Bound>,
+        /// The threshold it had to meet.
+        threshold: Real,
+        /// What the failure means for the input.
+        reason: String,
+    },
     /// The B-spline fit failed.
     ///
     /// As for [`Error::NotCurveLike`], the inner error is part of the message, not a source.

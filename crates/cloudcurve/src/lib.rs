@@ -110,6 +110,7 @@ pub mod point;
 pub mod progress;
 pub mod reconstruct;
 pub mod refine;
+pub mod revolve;
 pub mod rng;
 mod setters;
 pub mod stats;

@@ -4,6 +4,7 @@ pub mod generate;
 pub mod graph;
 pub mod pipe;
 pub mod reconstruct;
+pub mod revolve;
 
 use anyhow::Result;
 use cloudcurve::bspline::BSpline;

@@ -46,6 +46,7 @@
 //! `ellipse`, 0.6 but not 0.8 for `helix`, 0.4 but not 0.5 for `trefoil`, 0.5 but not 0.6 for
 //! `spiral3`, and at least 1 for `arc`.
 
+pub mod kinematic;
 pub mod network;
 pub mod outline;
 mod shapes;

@@ -66,6 +66,7 @@ mod mesh;
 pub mod pipe_json;
 mod ply;
 pub mod result_json;
+pub mod revolve_json;
 mod step;
 mod swc;
 mod write;
