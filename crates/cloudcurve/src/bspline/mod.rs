@@ -29,7 +29,7 @@
 //! ```
 
 mod banded;
-mod basis;
+pub(crate) mod basis;
 mod evaluate;
 mod fit;
 mod knots;

@@ -67,6 +67,7 @@ pub mod pipe_json;
 mod ply;
 pub mod result_json;
 mod step;
+mod surface_cad;
 mod swc;
 mod write;
 mod xyz;
@@ -84,6 +85,7 @@ pub use error::{ReadError, ReadErrorKind};
 pub use iges::{write_iges, write_iges_curves};
 pub use mesh::{write_mesh_obj, write_mesh_ply, write_mesh_stl, MeshFormat};
 pub use step::{write_step, write_step_curves};
+pub use surface_cad::{helical_bspline_surface, BSplineSurface, SweptProfile};
 pub use swc::{write_graph_swc, write_swc, SwcCurve};
 pub use write::{
     write_points_ply, write_points_xyz, write_polyline_obj, write_polyline_ply,
