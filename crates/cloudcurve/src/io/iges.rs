@@ -6,22 +6,27 @@ use super::cad::{ascii_field, real, utc_date, CadCurve, CadHeader};
 use crate::bspline::BSpline;
 
 /// Columns of data on a Start or Global line (the rest: section letter and sequence number).
-const DATA_COLUMNS: usize = 72;
+pub(crate) const DATA_COLUMNS: usize = 72;
 /// Columns of data on a Parameter Data line (then the directory entry pointer in 65–72).
-const PARAMETER_COLUMNS: usize = 64;
+pub(crate) const PARAMETER_COLUMNS: usize = 64;
 /// The longest string written in the Global section (so a field never spans two lines).
 const MAX_STRING: usize = 60;
 
 /// One 80-column line: `data` left-justified in columns 1–72, the section letter in 73 and
 /// the sequence number right-justified in 74–80.
-fn line(w: &mut dyn Write, data: &str, section: char, sequence: usize) -> io::Result<()> {
+pub(crate) fn line(
+    w: &mut dyn Write,
+    data: &str,
+    section: char,
+    sequence: usize,
+) -> io::Result<()> {
     debug_assert!(data.len() <= DATA_COLUMNS && data.is_ascii());
     writeln!(w, "{data:<72}{section}{sequence:>7}")
 }
 
 /// Packs `fields` into lines of at most `width` columns, each field followed by `,` and the
 /// last by `;`, never splitting a field.
-fn pack(fields: &[String], width: usize) -> Vec<String> {
+pub(crate) fn pack(fields: &[String], width: usize) -> Vec<String> {
     let mut lines = vec![String::new()];
     for (i, f) in fields.iter().enumerate() {
         let delimiter = if i + 1 == fields.len() { ';' } else { ',' };
@@ -38,7 +43,7 @@ fn pack(fields: &[String], width: usize) -> Vec<String> {
 
 /// An IGES string (Hollerith form `nHtext`) of `text` made safe ([`ascii_field`]); empty text
 /// is an empty field, which IGES reads as the default.
-fn hollerith(text: &str) -> String {
+pub(crate) fn hollerith(text: &str) -> String {
     let text = ascii_field(text, MAX_STRING);
     if text.is_empty() {
         text
@@ -48,7 +53,7 @@ fn hollerith(text: &str) -> String {
 }
 
 /// An IGES date `15HYYYYMMDD.HHNNSS`.
-fn date(timestamp: Option<i64>) -> String {
+pub(crate) fn date(timestamp: Option<i64>) -> String {
     let (y, mo, d, h, mi, s) = utc_date(timestamp.unwrap_or(0));
     format!("15H{y:04}{mo:02}{d:02}.{h:02}{mi:02}{s:02}")
 }

@@ -50,6 +50,13 @@
 //! # Ok::<(), cloudcurve::Error>(())
 //! ```
 //!
+//! # CAD surfaces
+//! [`write_swept_iges`] and [`write_swept_step`] write a [`SweptProfile`], a profile curve
+//! swept by a rotation or a screw motion about an axis: a surface of revolution exactly (IGES
+//! entity 120 of a line 110 and a curve 126; STEP `SURFACE_OF_REVOLUTION`), a helical surface
+//! as its [`helical_bspline_surface`] within [`SWEPT_SURFACE_TOLERANCE`] of the largest
+//! radius (IGES entity 128; STEP `B_SPLINE_SURFACE_WITH_KNOTS`).
+//!
 //! [`BSpline`]: crate::bspline::BSpline
 //! [`TubeMesh`]: crate::pipe::TubeMesh
 //! [`BSpline::evaluate`]: crate::bspline::BSpline::evaluate
@@ -85,7 +92,10 @@ pub use error::{ReadError, ReadErrorKind};
 pub use iges::{write_iges, write_iges_curves};
 pub use mesh::{write_mesh_obj, write_mesh_ply, write_mesh_stl, MeshFormat};
 pub use step::{write_step, write_step_curves};
-pub use surface_cad::{helical_bspline_surface, BSplineSurface, SweptProfile};
+pub use surface_cad::{
+    helical_bspline_surface, write_swept_iges, write_swept_step, BSplineSurface, SweptProfile,
+    SWEPT_SURFACE_TOLERANCE,
+};
 pub use swc::{write_graph_swc, write_swc, SwcCurve};
 pub use write::{
     write_points_ply, write_points_xyz, write_polyline_obj, write_polyline_ply,

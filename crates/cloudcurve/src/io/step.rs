@@ -6,16 +6,16 @@ use super::cad::{ascii_field, real, utc_date, CadCurve, CadHeader};
 use crate::bspline::BSpline;
 
 /// The AP214 schema name of the `FILE_SCHEMA` header entry.
-const SCHEMA: &str = "AUTOMOTIVE_DESIGN { 1 0 10303 214 1 1 1 1 }";
+pub(crate) const SCHEMA: &str = "AUTOMOTIVE_DESIGN { 1 0 10303 214 1 1 1 1 }";
 
 /// A STEP string: `'text'` with the text made safe ([`ascii_field`], which also removes
 /// quotes and backslashes, the characters STEP would need to escape).
-fn string(text: &str) -> String {
+pub(crate) fn string(text: &str) -> String {
     format!("'{}'", ascii_field(text, 256))
 }
 
 /// `(a,b,c)` of already formatted items.
-fn list<I: IntoIterator<Item = String>>(items: I) -> String {
+pub(crate) fn list<I: IntoIterator<Item = String>>(items: I) -> String {
     format!("({})", items.into_iter().collect::<Vec<_>>().join(","))
 }
 

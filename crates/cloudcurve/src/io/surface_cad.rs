@@ -1,13 +1,24 @@
 //! Kinematic surfaces: a profile curve swept by a rotation or a screw motion about an axis
-//! ([`SweptProfile`]), and its tensor-product B-spline approximation
+//! ([`SweptProfile`]), written as an IGES 5.3 or STEP AP214 surface ([`write_swept_iges`],
+//! [`write_swept_step`]), and its tensor-product B-spline approximation
 //! ([`helical_bspline_surface`], [`BSplineSurface`]).
 
 use std::f64::consts::{FRAC_PI_2, TAU};
+use std::io::{self, Write};
 
-use super::cad::clamped_form;
+use super::cad::{clamped_form, real, utc_date, CadHeader};
+use super::iges::{date, hollerith, line, pack, DATA_COLUMNS, PARAMETER_COLUMNS};
+use super::step::{list, string, SCHEMA};
 use crate::bspline::basis::{basis_funs, find_span};
 use crate::bspline::BSpline;
 use crate::point::Real;
+
+/// The largest deviation of the B-spline surface the writers export for a helical sweep
+/// (`pitch ≠ 0`: IGES entity 128, STEP `B_SPLINE_SURFACE_WITH_KNOTS`) from the exact swept
+/// surface, as a fraction of the largest distance of a profile control point from the axis:
+/// the writers call [`helical_bspline_surface`] with `tolerance = SWEPT_SURFACE_TOLERANCE ×
+/// max |ρ_j|`. A rotation (`pitch = 0`) is written exactly and does not use it.
+pub const SWEPT_SURFACE_TOLERANCE: Real = 1e-8;
 
 /// Degree in the angle direction `u` of [`helical_bspline_surface`].
 const DEGREE_U: usize = 3;
@@ -19,6 +30,9 @@ const CHECKS_PER_SPAN: usize = 16;
 /// The share of the tolerance the measured error is brought below (the measurement samples
 /// the error, so it may miss a little of its maximum).
 const MARGIN: Real = 0.8;
+/// Axis and reference vectors count as unit and perpendicular within this.
+const FRAME_TOLERANCE: Real = 1e-9;
+
 /// A profile swept by a rotation (pitch 0) or a screw motion about an axis.
 ///
 /// The point of the surface at angle `θ` and profile parameter `v`, with `(ρ, z) =
@@ -77,6 +91,57 @@ impl SweptProfile {
         let (s, c) = angle.sin_cos();
         std::array::from_fn(|k| c * self.reference[k] + s * b[k])
     }
+
+    /// The profile's point `(ρ, z)` placed in the half-plane at `angle`, not lifted by the
+    /// pitch (the writers' generatrix): `axis_point + ρ · radial(angle) + z · axis_direction`.
+    fn in_half_plane(&self, angle: Real, q: &[Real; 2]) -> [Real; 3] {
+        let radial = self.radial(angle);
+        std::array::from_fn(|k| {
+            self.axis_point[k] + q[0] * radial[k] + q[1] * self.axis_direction[k]
+        })
+    }
+
+    /// The checks of the writers: finite values, a unit axis and a unit reference
+    /// perpendicular to it (to [`FRAME_TOLERANCE`]), `end_angle > start_angle`.
+    fn check(&self) -> io::Result<()> {
+        let invalid = |reason: &str| {
+            Err(io::Error::new(
+                io::ErrorKind::InvalidInput,
+                format!("swept surface: {reason}"),
+            ))
+        };
+        let finite = self
+            .axis_point
+            .iter()
+            .chain(&self.axis_direction)
+            .chain(&self.reference)
+            .chain(&[self.pitch, self.start_angle, self.end_angle])
+            .all(|x| x.is_finite());
+        if !finite {
+            return invalid("the axis, pitch and angles must be finite");
+        }
+        let d = &self.axis_direction;
+        let r = &self.reference;
+        if (dot(d, d).sqrt() - 1.0).abs() > FRAME_TOLERANCE {
+            return invalid("the axis direction must be a unit vector");
+        }
+        if (dot(r, r).sqrt() - 1.0).abs() > FRAME_TOLERANCE || dot(d, r).abs() > FRAME_TOLERANCE {
+            return invalid("the reference must be a unit vector perpendicular to the axis");
+        }
+        if self.end_angle <= self.start_angle {
+            return invalid("the end angle must be larger than the start angle");
+        }
+        Ok(())
+    }
+
+    /// The angle range of a rotation as the writers put it: `end − start`, at most `2π`.
+    fn revolution_sweep(&self) -> Real {
+        (self.end_angle - self.start_angle).min(TAU)
+    }
+}
+
+fn dot(a: &[Real; 3], b: &[Real; 3]) -> Real {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 
 fn cross(a: &[Real; 3], b: &[Real; 3]) -> [Real; 3] {
@@ -178,7 +243,8 @@ impl BSplineSurface {
 /// first and last control point columns); pitch 0 over exactly one turn gives one closed in
 /// `u` (the last row set equal to the first).
 ///
-/// Also for pitch 0, a surface of revolution. The frame is used as given: for vectors that are not unit
+/// Also for pitch 0, where [`write_swept_iges`] and [`write_swept_step`] write the exact
+/// surface of revolution instead. The frame is used as given: for vectors that are not unit
 /// or not perpendicular the result still follows the formula of [`SweptProfile`].
 ///
 /// ```
@@ -380,22 +446,588 @@ impl CircleSpline {
     }
 }
 
+/// The distinct values of a knot vector and their multiplicities.
+fn multiplicities(knots: &[Real]) -> (Vec<Real>, Vec<usize>) {
+    let mut values: Vec<Real> = Vec::new();
+    let mut counts: Vec<usize> = Vec::new();
+    for &t in knots {
+        if values.last() == Some(&t) {
+            *counts.last_mut().expect("counts follow values") += 1;
+        } else {
+            values.push(t);
+            counts.push(1);
+        }
+    }
+    (values, counts)
+}
+
+/// An axis-aligned box, grown point by point.
+struct Bounds {
+    min: [Real; 3],
+    max: [Real; 3],
+}
+
+impl Bounds {
+    fn new() -> Self {
+        Bounds {
+            min: [Real::INFINITY; 3],
+            max: [Real::NEG_INFINITY; 3],
+        }
+    }
+
+    fn add(&mut self, q: &[Real; 3], margin: [Real; 3]) {
+        for k in 0..3 {
+            self.min[k] = self.min[k].min(q[k] - margin[k]);
+            self.max[k] = self.max[k].max(q[k] + margin[k]);
+        }
+    }
+
+    /// The diagonal's length.
+    fn extent(&self) -> Real {
+        (0..3)
+            .map(|k| (self.max[k] - self.min[k]).powi(2))
+            .sum::<Real>()
+            .sqrt()
+    }
+
+    /// The largest absolute coordinate.
+    fn max_coordinate(&self) -> Real {
+        self.min
+            .iter()
+            .chain(&self.max)
+            .fold(0.0, |m: Real, x| m.max(x.abs()))
+    }
+}
+
+/// What the writers put in a file for `s`: the exact surface of revolution or the B-spline
+/// surface, with a box holding the surface.
+enum Geometry {
+    Revolution {
+        /// The generatrix: the clamped profile placed in the half-plane at `start_angle`.
+        generatrix: BSpline<3>,
+        /// The rotation from the generatrix, `(0, 2π]`.
+        sweep: Real,
+    },
+    Helical(BSplineSurface),
+}
+
+impl Geometry {
+    fn of(s: &SweptProfile) -> io::Result<(Geometry, Bounds)> {
+        s.check()?;
+        let mut bounds = Bounds::new();
+        if s.pitch == 0.0 {
+            let profile = clamped_form(&s.profile);
+            let cps: Vec<[Real; 3]> = profile
+                .control_points()
+                .iter()
+                .map(|q| s.in_half_plane(s.start_angle, q))
+                .collect();
+            // The surface lies in the revolved control polygon: within the circles of the
+            // control points about the axis, whose boxes are these.
+            let d = &s.axis_direction;
+            for q in profile.control_points() {
+                let centre = std::array::from_fn(|k| s.axis_point[k] + q[1] * d[k]);
+                let margin =
+                    std::array::from_fn(|k| q[0].abs() * (1.0 - d[k] * d[k]).max(0.0).sqrt());
+                bounds.add(&centre, margin);
+            }
+            let generatrix =
+                BSpline::new(profile.degree(), profile.knots().to_vec(), cps, false)
+                    .map_err(|e| io::Error::new(io::ErrorKind::InvalidInput, e.to_string()))?;
+            let sweep = s.revolution_sweep();
+            Ok((Geometry::Revolution { generatrix, sweep }, bounds))
+        } else {
+            let tolerance = SWEPT_SURFACE_TOLERANCE * largest_radius(&clamped_form(&s.profile));
+            let surface = helical_bspline_surface(s, tolerance);
+            for q in surface.control_points.iter().flatten() {
+                bounds.add(q, [0.0; 3]);
+            }
+            Ok((Geometry::Helical(surface), bounds))
+        }
+    }
+}
+
+/// `u_closed`, `v_closed` of a B-spline surface: equal first and last control point rows,
+/// and columns.
+fn closed_directions(b: &BSplineSurface) -> (bool, bool) {
+    let rows = &b.control_points;
+    let u = rows.first() == rows.last();
+    let v = rows.iter().all(|r| r.first() == r.last());
+    (u, v)
+}
+
+/// One IGES entity: its directory entry's type, form, status, label, and its parameters
+/// (the type first).
+struct IgesEntity {
+    kind: u32,
+    form: u32,
+    /// Directory entry field 9: blank status, subordinate switch, use flag, hierarchy.
+    status: &'static str,
+    label: &'static str,
+    fields: Vec<String>,
+}
+
+/// Status of an entity that stands on its own.
+const INDEPENDENT: &str = "00000000";
+/// Status of an entity that exists as a part of another (subordinate switch 01: physically
+/// dependent), so that a reader does not take it as a separate object.
+const DEPENDENT: &str = "00010000";
+
+/// The parameters of a clamped B-spline curve in 3D as entity 126 (all weights 1), planar
+/// with `normal`.
+fn curve_126(c: &BSpline<3>, normal: &[Real; 3]) -> Vec<String> {
+    let cps = c.control_points();
+    let k = cps.len() - 1;
+    let closed = cps.first() == cps.last();
+    let mut fields: Vec<String> = vec![
+        "126".into(),
+        k.to_string(),
+        c.degree().to_string(),
+        "1".into(),
+        u8::from(closed).to_string(),
+        "1".into(),
+        "0".into(),
+    ];
+    fields.extend(c.knots().iter().map(|&t| real(t)));
+    fields.extend((0..=k).map(|_| real(1.0)));
+    fields.extend(cps.iter().flatten().map(|&x| real(x)));
+    let (u0, u1) = c.domain();
+    fields.push(real(u0));
+    fields.push(real(u1));
+    fields.extend(normal.iter().map(|&x| real(x)));
+    fields
+}
+
+/// The parameters of entity 128 (all weights 1, polynomial, not periodic).
+fn surface_128(b: &BSplineSurface) -> Vec<String> {
+    let (u_closed, v_closed) = closed_directions(b);
+    let k1 = b.control_points.len() - 1;
+    let k2 = b.control_points[0].len() - 1;
+    let mut fields: Vec<String> = vec![
+        "128".into(),
+        k1.to_string(),
+        k2.to_string(),
+        b.degree_u.to_string(),
+        b.degree_v.to_string(),
+        u8::from(u_closed).to_string(),
+        u8::from(v_closed).to_string(),
+        "1".into(),
+        "0".into(),
+        "0".into(),
+    ];
+    fields.extend(b.knots_u.iter().map(|&t| real(t)));
+    fields.extend(b.knots_v.iter().map(|&t| real(t)));
+    fields.extend((0..(k1 + 1) * (k2 + 1)).map(|_| real(1.0)));
+    // The first index (u) varies fastest.
+    for j in 0..=k2 {
+        for row in &b.control_points {
+            fields.extend(row[j].iter().map(|&x| real(x)));
+        }
+    }
+    let (u0, u1) = b.domain_u();
+    let (v0, v1) = b.domain_v();
+    fields.extend([u0, u1, v0, v1].map(real));
+    fields
+}
+
+/// Writes the swept surface `s` as an IGES 5.3 file.
+///
+/// # Entities
+/// - **pitch 0**: a surface of revolution, entity 120 (form 0), exact. Its axis is a line,
+///   entity 110, from `axis_point + z_min · axis_direction` along `axis_direction` (`z_min`,
+///   `z_max` the extreme profile control points' `z`; length `z_max − z_min`, or the largest
+///   `|ρ|` when that is larger, or 1); its generatrix a rational B-spline curve, entity 126
+///   (weights 1, planar, with the half-plane's normal `radial × axis_direction`, where
+///   `radial = cos start_angle · reference + sin start_angle · axis_direction × reference`):
+///   the profile's clamped form ([`clamped_form`](super::clamped_form)) placed in the
+///   half-plane at `start_angle`, `axis_point + ρ · radial + z · axis_direction`. Entity 120 turns the
+///   generatrix counter-clockwise about the line from its start point to its end point
+///   (right-handedly about `axis_direction`), with angles relative to the generatrix, so its
+///   start angle is 0 and its terminate angle `end_angle − start_angle`, at most `2π` (a
+///   longer rotation covers the same full turn). The surface's parameters are thus `θ −
+///   start_angle` and the profile's `v`. (OpenCASCADE reads entity 120 about the reversed
+///   axis with the angles mirrored, `2π − terminate … 2π − start`: the same surface, its
+///   first parameter running from the end of the sweep back to its start.) The line and the curve are marked physically
+///   dependent (subordinate switch 01), so a reader takes the surface as the one object.
+/// - **pitch ≠ 0**: a rational B-spline surface, entity 128 (form 0, weights 1, PROP3 = 1
+///   polynomial, not periodic; PROP1/PROP2 = 1 when closed in `u`/`v`), the
+///   [`helical_bspline_surface`] within [`SWEPT_SURFACE_TOLERANCE`] `× max |ρ_j|` of the
+///   exact surface: first parameter `u = θ` on `[start_angle, end_angle]`, second the
+///   profile's `v`.
+///
+/// # Format
+/// As [`write_iges`](super::write_iges): fixed 80-column lines in the sections Start (the
+/// header's description), Global (millimetres, the coordinates unscaled, 15 significant
+/// digits, a resolution of `1e-9` of the surface's extent, the maximum coordinate of a box
+/// holding the surface), Directory Entry (two lines an entity), Parameter Data and
+/// Terminate; numbers are the shortest decimals that read back to the same `f64`.
+///
+/// ```
+/// use cloudcurve::bspline::BSpline;
+/// use cloudcurve::io::{write_swept_iges, CadHeader, SweptProfile};
+/// // A cylinder of radius 2 and height 3: a straight profile revolved a full turn.
+/// let profile = BSpline::new(1, vec![0.0, 0.0, 1.0, 1.0], vec![[2.0, 0.0], [2.0, 3.0]], false)?;
+/// let s = SweptProfile {
+///     axis_point: [0.0; 3],
+///     axis_direction: [0.0, 0.0, 1.0],
+///     reference: [1.0, 0.0, 0.0],
+///     pitch: 0.0,
+///     start_angle: 0.0,
+///     end_angle: std::f64::consts::TAU,
+///     profile,
+/// };
+/// let mut out = Vec::new();
+/// write_swept_iges(&mut out, &s, &CadHeader::new("cylinder.igs"))?;
+/// let text = String::from_utf8(out).unwrap();
+/// assert!(text.lines().any(|l| l.starts_with("120,1,3,0.0,6.283185307179586;")));
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+///
+/// # Errors
+/// Any error of `w`; [`io::ErrorKind::InvalidInput`] when a value of `s` is not finite, the
+/// axis direction or the reference is not a unit vector or they are not perpendicular (to
+/// `1e-9`), or `end_angle ≤ start_angle`.
+pub fn write_swept_iges(w: &mut dyn Write, s: &SweptProfile, header: &CadHeader) -> io::Result<()> {
+    let (geometry, bounds) = Geometry::of(s)?;
+    let entities = match &geometry {
+        Geometry::Revolution { generatrix, sweep } => {
+            let d = s.axis_direction;
+            let (mut z_min, mut z_max, mut rho) = (Real::INFINITY, Real::NEG_INFINITY, 0.0);
+            for q in s.profile.control_points() {
+                z_min = z_min.min(q[1]);
+                z_max = z_max.max(q[1]);
+                rho = q[0].abs().max(rho);
+            }
+            let mut length = (z_max - z_min).max(rho);
+            if length == 0.0 {
+                length = 1.0;
+            }
+            let start: [Real; 3] = std::array::from_fn(|k| s.axis_point[k] + z_min * d[k]);
+            let end: [Real; 3] = std::array::from_fn(|k| start[k] + length * d[k]);
+            let mut axis = vec!["110".to_string()];
+            axis.extend(start.iter().chain(&end).map(|&x| real(x)));
+            let normal = cross(&s.radial(s.start_angle), &d);
+            vec![
+                IgesEntity {
+                    kind: 110,
+                    form: 0,
+                    status: DEPENDENT,
+                    label: "AXIS",
+                    fields: axis,
+                },
+                IgesEntity {
+                    kind: 126,
+                    form: 0,
+                    status: DEPENDENT,
+                    label: "PROFILE",
+                    fields: curve_126(generatrix, &normal),
+                },
+                IgesEntity {
+                    kind: 120,
+                    form: 0,
+                    status: INDEPENDENT,
+                    label: "REVOLVED",
+                    // Directory entry pointers of the line and the curve.
+                    fields: vec![
+                        "120".into(),
+                        "1".into(),
+                        "3".into(),
+                        real(0.0),
+                        real(*sweep),
+                    ],
+                },
+            ]
+        }
+        Geometry::Helical(surface) => vec![IgesEntity {
+            kind: 128,
+            form: 0,
+            status: INDEPENDENT,
+            label: "HELICAL",
+            fields: surface_128(surface),
+        }],
+    };
+    write_iges_entities(w, header, &entities, &bounds)
+}
+
+/// The five IGES sections around `entities`, which refer to each other by directory entry
+/// sequence numbers `1, 3, 5, …` in the given order.
+fn write_iges_entities(
+    w: &mut dyn Write,
+    header: &CadHeader,
+    entities: &[IgesEntity],
+    bounds: &Bounds,
+) -> io::Result<()> {
+    let description = super::cad::ascii_field(&header.description, usize::MAX);
+    let mut start: Vec<String> = description
+        .as_bytes()
+        .chunks(DATA_COLUMNS)
+        .map(|b| String::from_utf8_lossy(b).into_owned())
+        .collect();
+    if start.is_empty() {
+        start.push(String::new());
+    }
+    let extent = bounds.extent();
+    let resolution = if extent > 0.0 { 1e-9 * extent } else { 1e-9 };
+    let product = if header.file_name.is_empty() {
+        "surface"
+    } else {
+        header.file_name.as_str()
+    };
+    let global: Vec<String> = vec![
+        "1H,".into(),
+        "1H;".into(),
+        hollerith(product),
+        hollerith(&header.file_name),
+        hollerith(&header.system),
+        hollerith(&header.system),
+        "32".into(),
+        "38".into(),
+        "6".into(),
+        "308".into(),
+        "15".into(),
+        hollerith(product),
+        real(1.0),
+        "2".into(),
+        "2HMM".into(),
+        "1".into(),
+        real(1.0),
+        date(header.timestamp),
+        real(resolution),
+        real(bounds.max_coordinate()),
+        String::new(),
+        String::new(),
+        "11".into(),
+        "0".into(),
+        date(header.timestamp),
+    ];
+    let global = pack(&global, DATA_COLUMNS);
+    let parameters: Vec<Vec<String>> = entities
+        .iter()
+        .map(|e| pack(&e.fields, PARAMETER_COLUMNS))
+        .collect();
+
+    for (i, s) in start.iter().enumerate() {
+        line(w, s, 'S', i + 1)?;
+    }
+    for (i, g) in global.iter().enumerate() {
+        line(w, g, 'G', i + 1)?;
+    }
+    let field = |s: &str| format!("{s:>8}");
+    let mut first_line = 1;
+    for (i, (e, p)) in entities.iter().zip(&parameters).enumerate() {
+        let kind = e.kind.to_string();
+        let de1: String = [
+            kind.as_str(),
+            &first_line.to_string(),
+            "0",
+            "0",
+            "0",
+            "0",
+            "0",
+            "0",
+            e.status,
+        ]
+        .map(field)
+        .concat();
+        let de2: String = [
+            kind.as_str(),
+            "0",
+            "0",
+            &p.len().to_string(),
+            &e.form.to_string(),
+            "",
+            "",
+            e.label,
+            "0",
+        ]
+        .map(field)
+        .concat();
+        line(w, &de1, 'D', 2 * i + 1)?;
+        line(w, &de2, 'D', 2 * i + 2)?;
+        first_line += p.len();
+    }
+    let mut sequence = 1;
+    for (i, p) in parameters.iter().enumerate() {
+        for data in p {
+            line(w, &format!("{data:<64}{:>8}", 2 * i + 1), 'P', sequence)?;
+            sequence += 1;
+        }
+    }
+    let terminate = format!(
+        "S{:>7}G{:>7}D{:>7}P{:>7}",
+        start.len(),
+        global.len(),
+        2 * entities.len(),
+        sequence - 1
+    );
+    line(w, &terminate, 'T', 1)
+}
+
+/// Writes the swept surface `s` as a STEP file (ISO 10303-21, schema AP214
+/// `AUTOMOTIVE_DESIGN`): the surface in a `GEOMETRIC_SET` of a
+/// `GEOMETRICALLY_BOUNDED_SURFACE_SHAPE_REPRESENTATION`, attached to a product as
+/// [`write_step`](super::write_step) attaches a curve.
+///
+/// # Entities
+/// - **pitch 0**: a `SURFACE_OF_REVOLUTION`, exact: `swept_curve` the generatrix as a
+///   `B_SPLINE_CURVE_WITH_KNOTS` (the profile's clamped form placed in the half-plane at
+///   `start_angle`, as in [`write_swept_iges`]), `axis_position` an `AXIS1_PLACEMENT` at
+///   `axis_point` along `axis_direction`. Its first parameter is the rotation angle from the
+///   generatrix, right-handed about the axis, and it is always a full turn; a
+///   `RECTANGULAR_TRIMMED_SURFACE` bounds it to `[0, end_angle − start_angle]` × the
+///   profile's domain, the angle range at most `2π` (a longer rotation covers the same full
+///   turn). The trimmed surface is written for a full turn too: it makes the surface a
+///   bounded one, and a reader such as OpenCASCADE makes faces only of bounded surfaces in
+///   a `GEOMETRIC_SET` (it drops a bare `SURFACE_OF_REVOLUTION` there).
+/// - **pitch ≠ 0**: a `B_SPLINE_SURFACE_WITH_KNOTS`, the [`helical_bspline_surface`] within
+///   [`SWEPT_SURFACE_TOLERANCE`] `× max |ρ_j|` of the exact surface (`u = θ`, `v` the
+///   profile's parameter; control points listed by rows of constant `u`; `u_closed` and
+///   `v_closed` true when the first and last rows, or columns, are equal).
+///
+/// # Format
+/// As [`write_step`](super::write_step): a 3D context in millimetres and radians with an
+/// uncertainty of `1e-9` of the extent of a box holding the surface; numbers are the
+/// shortest decimals that read back to the same `f64`; the header carries the description,
+/// file name, date and system.
+///
+/// ```
+/// use cloudcurve::bspline::BSpline;
+/// use cloudcurve::io::{write_swept_step, CadHeader, SweptProfile};
+/// let profile = BSpline::new(1, vec![0.0, 0.0, 1.0, 1.0], vec![[2.0, 0.0], [2.0, 3.0]], false)?;
+/// let s = SweptProfile {
+///     axis_point: [0.0; 3],
+///     axis_direction: [0.0, 0.0, 1.0],
+///     reference: [1.0, 0.0, 0.0],
+///     pitch: 0.0,
+///     start_angle: 0.0,
+///     end_angle: 4.0,
+///     profile,
+/// };
+/// let mut out = Vec::new();
+/// write_swept_step(&mut out, &s, &CadHeader::new("cylinder.step"))?;
+/// let text = String::from_utf8(out).unwrap();
+/// assert!(text.contains("RECTANGULAR_TRIMMED_SURFACE('surface',#18,0.0,4.0,0.0,1.0,.T.,.T.);"));
+/// assert!(text.contains("SURFACE_OF_REVOLUTION('',#19,#20);"));
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+///
+/// # Errors
+/// As [`write_swept_iges`].
+pub fn write_swept_step(w: &mut dyn Write, s: &SweptProfile, header: &CadHeader) -> io::Result<()> {
+    let (geometry, bounds) = Geometry::of(s)?;
+    let extent = bounds.extent();
+    let uncertainty = if extent > 0.0 { 1e-9 * extent } else { 1e-9 };
+    let (y, mo, d, h, mi, sec) = utc_date(header.timestamp.unwrap_or(0));
+
+    writeln!(w, "ISO-10303-21;\nHEADER;")?;
+    writeln!(
+        w,
+        "FILE_DESCRIPTION(({}),'2;1');",
+        string(&header.description)
+    )?;
+    writeln!(
+        w,
+        "FILE_NAME({},'{y:04}-{mo:02}-{d:02}T{h:02}:{mi:02}:{sec:02}',(''),(''),{},{},'');",
+        string(&header.file_name),
+        string(&header.system),
+        string(&header.system),
+    )?;
+    writeln!(w, "FILE_SCHEMA(('{SCHEMA}'));\nENDSEC;\nDATA;")?;
+    let mut entities: Vec<String> = vec![
+        "APPLICATION_CONTEXT('automotive design')".to_string(),
+        "APPLICATION_PROTOCOL_DEFINITION('international standard','automotive_design',2000,#1)"
+            .into(),
+        "PRODUCT_CONTEXT('',#1,'mechanical')".into(),
+        "PRODUCT('surface','surface','',(#3))".into(),
+        "PRODUCT_DEFINITION_FORMATION('','',#4)".into(),
+        "PRODUCT_DEFINITION_CONTEXT('part definition',#1,'design')".into(),
+        "PRODUCT_DEFINITION('design','',#5,#6)".into(),
+        "PRODUCT_DEFINITION_SHAPE('','',#7)".into(),
+        "SHAPE_DEFINITION_REPRESENTATION(#8,#15)".into(),
+        "(LENGTH_UNIT()NAMED_UNIT(*)SI_UNIT(.MILLI.,.METRE.))".into(),
+        "(NAMED_UNIT(*)PLANE_ANGLE_UNIT()SI_UNIT($,.RADIAN.))".into(),
+        "(NAMED_UNIT(*)SI_UNIT($,.STERADIAN.)SOLID_ANGLE_UNIT())".into(),
+        format!(
+            "UNCERTAINTY_MEASURE_WITH_UNIT(LENGTH_MEASURE({}),#10,'distance_accuracy_value','confusion accuracy')",
+            real(uncertainty)
+        ),
+        "(GEOMETRIC_REPRESENTATION_CONTEXT(3)GLOBAL_UNCERTAINTY_ASSIGNED_CONTEXT((#13))\
+         GLOBAL_UNIT_ASSIGNED_CONTEXT((#10,#11,#12))REPRESENTATION_CONTEXT('',''))"
+            .into(),
+        "GEOMETRICALLY_BOUNDED_SURFACE_SHAPE_REPRESENTATION('surface',(#16),#14)".into(),
+        "GEOMETRIC_SET('',(#17))".into(),
+    ];
+    // `#id` of the entity pushed next.
+    let next = |entities: &Vec<String>| entities.len() + 1;
+    let point = |q: &[Real; 3]| format!("CARTESIAN_POINT('',{})", list(q.iter().map(|&x| real(x))));
+    match &geometry {
+        Geometry::Revolution { generatrix, sweep } => {
+            let (v0, v1) = generatrix.domain();
+            let revolution = next(&entities) + 1;
+            entities.push(format!(
+                "RECTANGULAR_TRIMMED_SURFACE('surface',#{revolution},{},{},{},{},.T.,.T.)",
+                real(0.0),
+                real(*sweep),
+                real(v0),
+                real(v1)
+            ));
+            let (curve, axis) = (revolution + 1, revolution + 2);
+            entities.push(format!("SURFACE_OF_REVOLUTION('',#{curve},#{axis})"));
+            let cps = generatrix.control_points();
+            let first_point = axis + 3;
+            let (values, counts) = multiplicities(generatrix.knots());
+            entities.push(format!(
+                "B_SPLINE_CURVE_WITH_KNOTS('profile',{},{},.UNSPECIFIED.,{},.U.,{},{},.UNSPECIFIED.)",
+                generatrix.degree(),
+                list((0..cps.len()).map(|i| format!("#{}", first_point + i))),
+                if cps.first() == cps.last() { ".T." } else { ".F." },
+                list(counts.iter().map(|m| m.to_string())),
+                list(values.iter().map(|&t| real(t))),
+            ));
+            entities.push(format!("AXIS1_PLACEMENT('',#{},#{})", axis + 1, axis + 2));
+            entities.push(point(&s.axis_point));
+            entities.push(format!(
+                "DIRECTION('',{})",
+                list(s.axis_direction.iter().map(|&x| real(x)))
+            ));
+            entities.extend(cps.iter().map(point));
+        }
+        Geometry::Helical(b) => {
+            let (u_closed, v_closed) = closed_directions(b);
+            let nv = b.control_points[0].len();
+            let first_point = next(&entities) + 1;
+            let rows = list(
+                (0..b.control_points.len())
+                    .map(|i| list((0..nv).map(|j| format!("#{}", first_point + i * nv + j)))),
+            );
+            let (u_values, u_counts) = multiplicities(&b.knots_u);
+            let (v_values, v_counts) = multiplicities(&b.knots_v);
+            let logical = |x: bool| if x { ".T." } else { ".F." };
+            entities.push(format!(
+                "B_SPLINE_SURFACE_WITH_KNOTS('surface',{},{},{rows},.UNSPECIFIED.,{},{},.U.,{},{},{},{},.UNSPECIFIED.)",
+                b.degree_u,
+                b.degree_v,
+                logical(u_closed),
+                logical(v_closed),
+                list(u_counts.iter().map(|m| m.to_string())),
+                list(v_counts.iter().map(|m| m.to_string())),
+                list(u_values.iter().map(|&t| real(t))),
+                list(v_values.iter().map(|&t| real(t))),
+            ));
+            entities.extend(b.control_points.iter().flatten().map(point));
+        }
+    }
+    for (i, e) in entities.iter().enumerate() {
+        writeln!(w, "#{}={e};", i + 1)?;
+    }
+    writeln!(w, "ENDSEC;\nEND-ISO-10303-21;")
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::bspline::{fit, FitParams};
-
-    fn dot(a: &[Real; 3], b: &[Real; 3]) -> Real {
-        a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-    }
-
-    /// Equal first and last control point rows, and columns.
-    fn closed_directions(b: &BSplineSurface) -> (bool, bool) {
-        let rows = &b.control_points;
-        let u = rows.first() == rows.last();
-        let v = rows.iter().all(|r| r.first() == r.last());
-        (u, v)
-    }
+    use std::collections::HashMap;
 
     /// An open profile of degree `p`: a vase wall.
     fn open_profile(p: usize) -> BSpline<2> {
@@ -570,5 +1202,406 @@ mod tests {
         assert_eq!(b.evaluate(9.0, v1 + 1.0), b.evaluate(4.0, v1));
         // The ends of a clamped surface are its corner control points.
         assert_eq!(b.evaluate(0.0, v0), b.control_points[0][0]);
+    }
+
+    fn iges(s: &SweptProfile) -> String {
+        let mut out = Vec::new();
+        write_swept_iges(&mut out, s, &CadHeader::new("swept.igs")).unwrap();
+        String::from_utf8(out).unwrap()
+    }
+
+    fn step(s: &SweptProfile) -> String {
+        let mut out = Vec::new();
+        write_swept_step(&mut out, s, &CadHeader::new("swept.step")).unwrap();
+        String::from_utf8(out).unwrap()
+    }
+
+    /// An IGES entity as a reader finds it: type, status, form and parameter fields.
+    struct Parsed {
+        kind: u32,
+        status: String,
+        form: u32,
+        fields: Vec<String>,
+    }
+
+    /// The entities of an IGES file, checking the fixed format, the sections and every
+    /// pointer between the Directory Entry and Parameter Data sections.
+    fn parse_iges(text: &str) -> Vec<Parsed> {
+        let lines: Vec<&str> = text.lines().collect();
+        assert!(lines.iter().all(|l| l.len() == 80 && l.is_ascii()));
+        let order = "SGDPT";
+        let mut last = ('S', 0);
+        for l in &lines {
+            let section = l.as_bytes()[72] as char;
+            let seq: usize = l[73..].trim().parse().unwrap();
+            if section == last.0 {
+                assert_eq!(seq, last.1 + 1, "{l}");
+            } else {
+                assert!(order.find(section) > order.find(last.0), "{l}");
+                assert_eq!(seq, 1, "{l}");
+            }
+            last = (section, seq);
+        }
+        let section =
+            |c: &str| -> Vec<&str> { lines.iter().copied().filter(|l| &l[72..73] == c).collect() };
+        let (d, p) = (section("D"), section("P"));
+        let t = lines.last().unwrap();
+        assert_eq!(
+            &t[..32],
+            format!(
+                "S{:>7}G{:>7}D{:>7}P{:>7}",
+                section("S").len(),
+                section("G").len(),
+                d.len(),
+                p.len()
+            )
+        );
+        assert_eq!(d.len() % 2, 0);
+        let field = |l: &str, i: usize| l[8 * i..8 * i + 8].trim().to_string();
+        let mut next = 1;
+        let mut out = Vec::new();
+        for e in 0..d.len() / 2 {
+            let (d1, d2) = (d[2 * e], d[2 * e + 1]);
+            assert_eq!(field(d1, 0), field(d2, 0));
+            let first: usize = field(d1, 1).parse().unwrap();
+            let count: usize = field(d2, 3).parse().unwrap();
+            assert_eq!(first, next);
+            next += count;
+            let mut data = String::new();
+            for l in &p[first - 1..first - 1 + count] {
+                assert_eq!(l[64..72].trim(), (2 * e + 1).to_string());
+                data.push_str(l[..64].trim_end());
+            }
+            let data = data.strip_suffix(';').expect("record delimiter");
+            assert!(!data.contains(';'));
+            let fields: Vec<String> = data.split(',').map(str::to_string).collect();
+            assert_eq!(fields[0], field(d1, 0));
+            out.push(Parsed {
+                kind: field(d1, 0).parse().unwrap(),
+                status: field(d1, 8),
+                form: field(d2, 4).parse().unwrap(),
+                fields,
+            });
+        }
+        assert_eq!(next - 1, p.len());
+        out
+    }
+
+    fn num(s: &str) -> Real {
+        s.parse().unwrap()
+    }
+
+    /// `q` turned by `angle` right-handedly about the unit `axis` through `origin`.
+    fn rotate(q: &[Real; 3], origin: &[Real; 3], axis: &[Real; 3], angle: Real) -> [Real; 3] {
+        let p: [Real; 3] = std::array::from_fn(|k| q[k] - origin[k]);
+        let along = dot(&p, axis);
+        let c = cross(axis, &p);
+        let (sin, cos) = angle.sin_cos();
+        std::array::from_fn(|k| {
+            origin[k] + along * axis[k] + cos * (p[k] - along * axis[k]) + sin * c[k]
+        })
+    }
+
+    #[test]
+    fn iges_surface_of_revolution_turns_its_generatrix_into_the_surface() {
+        for (profile, start, end) in [
+            (open_profile(2), 0.0, TAU),
+            (closed_profile(3), 0.3, 0.3 + TAU),
+            (open_profile(1), 1.0, 5.0),
+            (closed_profile(2), -2.0, 2.0),
+            (open_profile(2), 0.0, 3.0 * TAU),
+        ] {
+            let s = swept(profile, 0.0, start, end);
+            let entities = parse_iges(&iges(&s));
+            let kinds: Vec<(u32, &str, u32)> = entities
+                .iter()
+                .map(|e| (e.kind, e.status.as_str(), e.form))
+                .collect();
+            assert_eq!(
+                kinds,
+                [
+                    (110, "00010000", 0),
+                    (126, "00010000", 0),
+                    (120, "00000000", 0)
+                ]
+            );
+            let [line, curve, revolution] = [0, 1, 2].map(|i| &entities[i].fields);
+            assert_eq!(&revolution[1..4], ["1", "3", "0.0"]);
+            let sweep = num(&revolution[4]);
+            assert_eq!(sweep, (end - start).min(TAU));
+            // The line runs along the axis direction.
+            let a: [Real; 3] = std::array::from_fn(|k| num(&line[1 + k]));
+            let b: [Real; 3] = std::array::from_fn(|k| num(&line[4 + k]));
+            let axis = unit(std::array::from_fn(|k| b[k] - a[k]));
+            assert!(distance(&axis, &s.axis_direction) < 1e-15);
+            // The generatrix as a simple reader takes it from entity 126.
+            let k: usize = curve[1].parse().unwrap();
+            let p: usize = curve[2].parse().unwrap();
+            assert_eq!(
+                &curve[3..7],
+                ["1", if s.profile.is_closed() { "1" } else { "0" }, "1", "0"]
+            );
+            let knots: Vec<Real> = curve[7..8 + k + p + 1].iter().map(|x| num(x)).collect();
+            let at = 8 + k + p + 1 + k + 1;
+            let cps: Vec<[Real; 3]> = (0..=k)
+                .map(|j| std::array::from_fn(|c| num(&curve[at + 3 * j + c])))
+                .collect();
+            let normal: [Real; 3] = std::array::from_fn(|c| num(&curve[at + 3 * k + 5 + c]));
+            assert!(dot(&normal, &s.axis_direction).abs() < 1e-15);
+            let generatrix = BSpline::new(p, knots, cps, false).unwrap();
+            let (v0, v1) = generatrix.domain();
+            assert_eq!((v0, v1), s.profile.domain());
+            for i in 0..=40 {
+                let phi = sweep * i as Real / 40.0;
+                for j in 0..=10 {
+                    let v = v0 + (v1 - v0) * j as Real / 10.0;
+                    let x = rotate(&generatrix.evaluate(v), &a, &axis, phi);
+                    let y = s.point(start + phi, v);
+                    assert!(distance(&x, &y) < 1e-13, "{x:?} {y:?}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn iges_b_spline_surface_fields() {
+        for profile in [open_profile(2), closed_profile(3)] {
+            let s = swept(profile, 0.35, -1.0, 3.0 * TAU - 1.0);
+            let entities = parse_iges(&iges(&s));
+            assert_eq!(entities.len(), 1);
+            let e = &entities[0];
+            assert_eq!((e.kind, e.status.as_str(), e.form), (128, "00000000", 0));
+            let rho = largest_radius(&clamped_form(&s.profile));
+            let b = helical_bspline_surface(&s, SWEPT_SURFACE_TOLERANCE * rho);
+            let f = &e.fields;
+            let int = |i: usize| f[i].parse::<usize>().unwrap();
+            let (k1, k2, m1, m2) = (int(1), int(2), int(3), int(4));
+            assert_eq!(
+                (k1 + 1, k2 + 1),
+                (b.control_points.len(), b.control_points[0].len())
+            );
+            assert_eq!((m1, m2), (3, s.profile.degree()));
+            let closed = if s.profile.is_closed() { 1 } else { 0 };
+            assert_eq!(
+                [int(5), int(6), int(7), int(8), int(9)],
+                [0, closed, 1, 0, 0]
+            );
+            let (n1, n2) = (k1 + m1 + 2, k2 + m2 + 2);
+            let mut at = 10;
+            let knots_u: Vec<Real> = f[at..at + n1].iter().map(|x| num(x)).collect();
+            at += n1;
+            let knots_v: Vec<Real> = f[at..at + n2].iter().map(|x| num(x)).collect();
+            at += n2;
+            assert_eq!((knots_u, knots_v), (b.knots_u.clone(), b.knots_v.clone()));
+            let count = (k1 + 1) * (k2 + 1);
+            assert!(f[at..at + count].iter().all(|w| w == "1.0"));
+            at += count;
+            // The first index varies fastest.
+            for j in 0..=k2 {
+                for i in 0..=k1 {
+                    let q: [Real; 3] = std::array::from_fn(|c| num(&f[at + c]));
+                    assert_eq!(q, b.control_points[i][j]);
+                    at += 3;
+                }
+            }
+            let (v0, v1) = s.profile.domain();
+            let ranges: Vec<Real> = f[at..].iter().map(|x| num(x)).collect();
+            assert_eq!(ranges, [s.start_angle, s.end_angle, v0, v1]);
+        }
+    }
+
+    /// The DATA section as `id → entity text`, every `#` reference checked to resolve.
+    fn instances(text: &str) -> HashMap<usize, String> {
+        assert!(text.starts_with("ISO-10303-21;\nHEADER;\n"));
+        assert!(text.ends_with("ENDSEC;\nEND-ISO-10303-21;\n"));
+        let data = text
+            .split("DATA;\n")
+            .nth(1)
+            .unwrap()
+            .split("ENDSEC;")
+            .next()
+            .unwrap();
+        let all: HashMap<usize, String> = data
+            .lines()
+            .map(|l| {
+                let (id, rest) = l.strip_prefix('#').unwrap().split_once('=').unwrap();
+                (
+                    id.parse().unwrap(),
+                    rest.strip_suffix(';').unwrap().to_string(),
+                )
+            })
+            .collect();
+        for body in all.values() {
+            assert_eq!(
+                body.matches('(').count(),
+                body.matches(')').count(),
+                "{body}"
+            );
+            for id in references(body) {
+                assert!(all.contains_key(&id), "#{id} in {body}");
+            }
+        }
+        all
+    }
+
+    fn references(body: &str) -> Vec<usize> {
+        body.split('#')
+            .skip(1)
+            .map(|r| {
+                r.chars()
+                    .take_while(char::is_ascii_digit)
+                    .collect::<String>()
+                    .parse()
+                    .unwrap()
+            })
+            .collect()
+    }
+
+    fn numbers(s: &str) -> Vec<Real> {
+        s.split(['(', ')', ','])
+            .filter_map(|x| x.parse().ok())
+            .collect()
+    }
+
+    /// Knots from `(multiplicities),(values)`.
+    fn expand(multiplicities: &str, values: &str) -> Vec<Real> {
+        let mut out = Vec::new();
+        for (m, v) in numbers(multiplicities).iter().zip(numbers(values)) {
+            out.extend(std::iter::repeat_n(v, *m as usize));
+        }
+        out
+    }
+
+    #[test]
+    fn step_surface_of_revolution() {
+        for (profile, start, end) in [
+            (closed_profile(2), 0.3, 0.3 + TAU),
+            (open_profile(3), 1.0, 5.0),
+        ] {
+            let s = swept(profile, 0.0, start, end);
+            let all = instances(&step(&s));
+            let find = |prefix: &str| -> Vec<(usize, &String)> {
+                let mut v: Vec<(usize, &String)> = all
+                    .iter()
+                    .filter(|(_, b)| b.starts_with(prefix))
+                    .map(|(&i, b)| (i, b))
+                    .collect();
+                v.sort();
+                v
+            };
+            let [(trimmed, body)] = find("RECTANGULAR_TRIMMED_SURFACE(")[..] else {
+                panic!("one trimmed surface")
+            };
+            assert_eq!(all[&16], format!("GEOMETRIC_SET('',(#{trimmed}))"));
+            let (v0, v1) = s.profile.domain();
+            let sweep = (end - start).min(TAU);
+            assert_eq!(numbers(body)[..], [0.0, sweep, v0, v1]);
+            assert!(body.ends_with(",.T.,.T.)"));
+            let basis = references(body)[0];
+            let refs = references(&all[&basis]);
+            assert!(all[&basis].starts_with("SURFACE_OF_REVOLUTION("));
+            let (curve, axis) = (refs[0], refs[1]);
+            let placement = references(&all[&axis]);
+            assert!(all[&axis].starts_with("AXIS1_PLACEMENT("));
+            assert_eq!(numbers(&all[&placement[0]]), s.axis_point);
+            assert_eq!(numbers(&all[&placement[1]]), s.axis_direction);
+            let c = &all[&curve];
+            assert!(c.starts_with("B_SPLINE_CURVE_WITH_KNOTS('profile',"));
+            let closed = if s.profile.is_closed() { ".T." } else { ".F." };
+            assert!(c.contains(&format!(".UNSPECIFIED.,{closed},.U.,")), "{c}");
+            let clamped = clamped_form(&s.profile);
+            let points = references(c);
+            assert_eq!(points.len(), clamped.control_points().len());
+            for (id, q) in points.iter().zip(clamped.control_points()) {
+                let want = s.in_half_plane(start, q);
+                assert_eq!(numbers(&all[id]), want);
+            }
+            let tail = c.split(".U.,").nth(1).unwrap();
+            let (m, v) = tail.split_once("),(").unwrap();
+            assert_eq!(expand(m, v), clamped.knots());
+        }
+    }
+
+    #[test]
+    fn step_b_spline_surface() {
+        let s = swept(closed_profile(2), 0.4, -1.0, 3.0 * TAU - 1.0);
+        let all = instances(&step(&s));
+        assert_eq!(all[&16], "GEOMETRIC_SET('',(#17))");
+        let body = &all[&17];
+        let rho = largest_radius(&clamped_form(&s.profile));
+        let b = helical_bspline_surface(&s, SWEPT_SURFACE_TOLERANCE * rho);
+        assert!(body.starts_with(&format!(
+            "B_SPLINE_SURFACE_WITH_KNOTS('surface',3,{},((#",
+            b.degree_v
+        )));
+        assert!(
+            body.contains(")),.UNSPECIFIED.,.F.,.T.,.U.,("),
+            "{}",
+            &body[..200]
+        );
+        // Rows of constant u, in order.
+        let rows: Vec<Vec<usize>> = body
+            .split("((")
+            .nth(1)
+            .unwrap()
+            .split("))")
+            .next()
+            .unwrap()
+            .split("),(")
+            .map(references)
+            .collect();
+        assert_eq!(rows.len(), b.control_points.len());
+        for (row, want) in rows.iter().zip(&b.control_points) {
+            assert_eq!(row.len(), want.len());
+            for (id, q) in row.iter().zip(want) {
+                assert_eq!(numbers(&all[id]), q);
+            }
+        }
+        let tail = body.split(".U.,").nth(1).unwrap();
+        let groups: Vec<&str> = tail.split("),(").collect();
+        assert_eq!(groups.len(), 4);
+        assert_eq!(expand(groups[0], groups[2]), b.knots_u);
+        assert_eq!(expand(groups[1], groups[3]), b.knots_v);
+        assert!(body.ends_with("),.UNSPECIFIED.)"));
+    }
+
+    #[test]
+    fn the_same_surface_gives_the_same_bytes() {
+        for pitch in [0.0, 0.3] {
+            let s = swept(closed_profile(2), pitch, 0.5, 4.5);
+            let t = s.clone();
+            assert_eq!(iges(&s), iges(&t));
+            assert_eq!(step(&s), step(&t));
+        }
+    }
+
+    #[test]
+    fn invalid_sweeps_are_refused() {
+        let good = swept(open_profile(2), 0.0, 0.0, 1.0);
+        let mut cases = Vec::new();
+        let mut s = good.clone();
+        s.axis_direction = [0.0, 0.0, 2.0];
+        cases.push(s);
+        let mut s = good.clone();
+        s.reference = s.axis_direction;
+        cases.push(s);
+        let mut s = good.clone();
+        s.end_angle = s.start_angle;
+        cases.push(s);
+        let mut s = good.clone();
+        s.pitch = Real::NAN;
+        cases.push(s);
+        let mut s = good.clone();
+        s.axis_point[1] = Real::INFINITY;
+        cases.push(s);
+        for s in &cases {
+            for write in [write_swept_iges, write_swept_step] {
+                let mut out = Vec::new();
+                let e = write(&mut out, s, &CadHeader::default()).unwrap_err();
+                assert_eq!(e.kind(), io::ErrorKind::InvalidInput);
+                assert!(e.to_string().starts_with("swept surface: "), "{e}");
+                assert!(out.is_empty());
+            }
+        }
     }
 }
