@@ -206,6 +206,8 @@ def record():
 def pytest_terminal_summary(terminalreporter):
     if not MEASURED:
         return
-    terminalreporter.section("read-back: largest error / extent per reader (bound 1e-9)")
+    terminalreporter.section(
+        "read-back: largest error / extent per reader (bound 1e-9, unless a check names another)"
+    )
     for check, name, value in sorted(MEASURED):
         terminalreporter.write_line(f"{check:<40} {name:<12} {value:.3e}")
