@@ -81,7 +81,9 @@ pub enum Command {
         cloudcurve generate helix -n 5000 -o helix.xyz\n  \
         cloudcurve generate pipe --spine trefoil -n 1000 --radius 0.3 --perturbation 0.02 --random-normal-signs -o pipe.xyz\n\n\
         SHAPES:\n  2D: sine, spiral, arc, ellipse\n  3D: helix, trefoil, spiral3\n  \
-        pipe: points with normals on a pipe surface around --spine (x y z nx ny nz)")]
+        pipe: points with normals on a pipe surface around --spine (x y z nx ny nz)\n  \
+        surface: points with normals on a kinematic --surface (vase, bottle, bowl, torus,\n  \
+        goblet, screw, spring), for `cloudcurve revolve`")]
     Generate(GenerateArgs),
     /// Reconstruct a pipe surface from points with normals: radius, spine and a rebuilt
     /// pipe (paper §6, Fig. 17); refuses input that is not a pipe (exit status 2).
@@ -97,7 +99,7 @@ pub enum Command {
     /// axis, pitch, profile curve and the rebuilt surface (the paper's Fig. 1); refuses a
     /// plane, a sphere or a free-form surface (exit status 2).
     #[command(after_help = "EXAMPLES:\n  \
-        cloudcurve generate surface --shape vase -n 20000 -o vase.xyz\n  \
+        cloudcurve generate surface --surface vase -n 20000 -o vase.xyz\n  \
         cloudcurve revolve vase.xyz -o vase.json --svg vase.svg --mesh vase.stl\n  \
         cloudcurve revolve screw.ply -o screw.json --cad screw.step --cad screw.igs\n  \
         cloudcurve revolve part.xyz -o part.json --kind revolution --profile-cad profile.dxf\n\n\
@@ -381,6 +383,19 @@ pub struct GenerateArgs {
     /// `pipe` only: flip each normal with probability ½ (unoriented normals).
     #[arg(long, help_heading = "Pipe surface")]
     pub random_normal_signs: bool,
+    /// `surface` only: the kinematic surface (vase, bottle, bowl, torus, goblet: surfaces of
+    /// revolution; screw, spring: helical), at a random place and direction.
+    #[arg(long, default_value = "vase", help_heading = "Kinematic surface")]
+    pub surface: String,
+    /// `surface` only: swept angle the scan covers, in degrees.
+    #[arg(long, default_value_t = 360.0, help_heading = "Kinematic surface")]
+    pub coverage: f64,
+    /// `surface` only: position noise (standard deviation per coordinate, share of the size).
+    #[arg(long, default_value_t = 0.005, help_heading = "Kinematic surface")]
+    pub noise: f64,
+    /// `surface` only: normal noise (radians per tangent direction); normals get random signs.
+    #[arg(long, default_value_t = 0.02, help_heading = "Kinematic surface")]
+    pub normal_noise: f64,
     /// Print nothing on success.
     #[arg(short, long)]
     pub quiet: bool,

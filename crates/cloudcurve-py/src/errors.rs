@@ -15,6 +15,7 @@
 //!     │   ├── WalkIncompleteError    reached, h
 //!     │   └── TooFewOrderedError     ordered, h
 //!     ├── NotAPipeError              criterion, value, bound, threshold, reason
+//!     ├── NotKinematicError          criterion, value, bound, threshold, reason
 //!     └── FitError                   radius, periodic, control_points, degree, points
 //! ```
 //!
@@ -44,12 +45,13 @@ of its subclasses, which carry the error's measured values as attributes:\n\n\
 - :class:`NotCurveLikeError` (``\"not_curve_like\"``), with :class:`NotElongatedError`, \
 :class:`FallsApartError`, :class:`WalkIncompleteError` and :class:`TooFewOrderedError`\n\
 - :class:`NotAPipeError` (``\"not_a_pipe\"``)\n\
+- :class:`NotKinematicError` (``\"not_kinematic\"``)\n\
 - :class:`FitError` (``\"fit\"``)\n\n\
 ``str(err)`` is exactly the message the ``cloudcurve`` command prints for the same error \
 (after ``cloudcurve: error:`` and, for errors about the input points, the file name).\n\n\
 Attributes\n----------\n\
 kind : str or None\n    What went wrong: ``\"non_finite\"``, ``\"too_few_points\"``, \
-``\"invalid_parameter\"``, ``\"degenerate\"``, ``\"precision\"``, ``\"not_curve_like\"``, ``\"not_a_pipe\"``, \
+``\"invalid_parameter\"``, ``\"degenerate\"``, ``\"precision\"``, ``\"not_curve_like\"``, ``\"not_a_pipe\"``, ``\"not_kinematic\"``, \
 ``\"fit\"``, ``\"read\"``, ``\"write\"`` or ``\"other\"`` (``None`` when raised from Python \
 without one).\n\
 detail : str or None\n    A finer kind: for ``not_curve_like`` the test that failed \
@@ -204,6 +206,22 @@ bound : str or None\n    ``\"min\"`` when the value had to be at least ``thresho
 ``\"max\"`` when at most; ``None`` for a criterion without a number.\n\
 threshold : float\n    The threshold (``nan`` for a criterion without a number).\n\
 reason : str\n    What the failure means for the input."
+);
+
+create_exception!(
+    cloudcurve,
+    NotKinematicError,
+    CloudcurveError,
+    "The surface points do not describe one surface of revolution or helical surface: \
+:func:`revolve` refused them, naming the case (``kind == \"not_kinematic\"``).\n\n\
+Attributes\n----------\n\
+criterion : str\n    The case: ``\"plane\"`` or ``\"sphere\"`` (no unique axis), \
+``\"free_form\"`` (the normals fit no motion) or ``\"profile\"`` (the points moved into the \
+half-plane are not a curve).\n\
+value : float\n    The measured value (``nan`` for ``\"profile\"``).\n\
+bound : str or None\n    ``\"min\"`` or ``\"max\"``; ``None`` for ``\"profile\"``.\n\
+threshold : float\n    The threshold (``nan`` for ``\"profile\"``).\n\
+reason : str\n    What the refusal means for the input."
 );
 
 create_exception!(
@@ -364,6 +382,26 @@ pub fn library_error(py: Python<'_>, e: Error) -> PyErr {
                 v.setattr("reason", reason.as_str())
             },
         ),
+        Error::NotKinematic {
+            criterion,
+            value,
+            bound,
+            threshold,
+            reason,
+        } => raise::<NotKinematicError>(
+            py,
+            message,
+            Base {
+                criterion: Some(criterion),
+                ..Base::kind("not_kinematic")
+            },
+            |v| {
+                v.setattr("value", *value)?;
+                v.setattr("bound", bound.map(side_name))?;
+                v.setattr("threshold", *threshold)?;
+                v.setattr("reason", reason.as_str())
+            },
+        ),
         Error::Fit(f) => fit_error(py, message, f),
         Error::Read(_) => raise::<CloudcurveError>(py, message, Base::kind("read"), no_fields),
         Error::Write { .. } => {
@@ -505,7 +543,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
         base.setattr(attr, py.None())?;
     }
     m.add("CloudcurveError", base)?;
-    let subclasses: [(Bound<'_, PyType>, &str, Option<&str>); 12] = [
+    let subclasses: [(Bound<'_, PyType>, &str, Option<&str>); 13] = [
         (py.get_type::<NonFiniteError>(), "non_finite", None),
         (py.get_type::<TooFewPointsError>(), "too_few_points", None),
         (
@@ -537,6 +575,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
             Some("too_few_ordered"),
         ),
         (py.get_type::<NotAPipeError>(), "not_a_pipe", None),
+        (py.get_type::<NotKinematicError>(), "not_kinematic", None),
         (py.get_type::<FitError>(), "fit", None),
     ];
     for (ty, kind, detail) in subclasses {

@@ -11,6 +11,7 @@
 //! |---|---|
 //! | `reconstruct(points, **params)` → `Reconstruction` | [`cloudcurve::reconstruct::reconstruct`] |
 //! | `pipe(points, normals=None, radius=None, seed=0)` → `Pipe` | [`cloudcurve::pipe::reconstruct_pipe`] |
+//! | `revolve(points, normals=None, kind=None, refine_points=6000, seed=0)` → `Revolve` | [`cloudcurve::revolve::revolve`] |
 //! | `graph(points, **params)` → `Graph` (`curves`: `GraphCurve`) | [`cloudcurve::graph::reconstruct_graph`] |
 //! | `generate(shape, n, seed, ...)` → `Synthetic` | [`cloudcurve::generate`] |
 //! | `Curve` (evaluate, derivative, sample, project) | [`cloudcurve::bspline::BSpline`] |
@@ -22,6 +23,7 @@ pub mod errors;
 pub mod graph;
 pub mod pipe;
 pub mod reconstruction;
+pub mod revolve;
 pub mod synthetic;
 
 use pyo3::prelude::*;
@@ -36,10 +38,12 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(graph::graph, m)?)?;
     m.add_function(wrap_pyfunction!(graph::_graph_defaults, m)?)?;
     m.add_function(wrap_pyfunction!(pipe::pipe, m)?)?;
+    m.add_function(wrap_pyfunction!(revolve::revolve, m)?)?;
     m.add_function(wrap_pyfunction!(synthetic::generate, m)?)?;
     m.add_class::<curve::Curve>()?;
     m.add_class::<reconstruction::PyReconstruction>()?;
     m.add_class::<pipe::PyPipe>()?;
+    m.add_class::<revolve::PyRevolve>()?;
     m.add_class::<graph::PyGraph>()?;
     m.add_class::<graph::PyGraphCurve>()?;
     m.add_class::<synthetic::PySynthetic>()?;

@@ -19,6 +19,7 @@ from cloudcurve import (
     InvalidParameterError,
     NonFiniteError,
     NotAPipeError,
+    NotKinematicError,
     NotCurveLikeError,
     NotElongatedError,
     PrecisionError,
@@ -58,6 +59,7 @@ HIERARCHY = {
     WalkIncompleteError: (NotCurveLikeError, "not_curve_like", "walk_incomplete"),
     TooFewOrderedError: (NotCurveLikeError, "not_curve_like", "too_few_ordered"),
     NotAPipeError: (CloudcurveError, "not_a_pipe", None),
+    NotKinematicError: (CloudcurveError, "not_kinematic", None),
     FitError: (CloudcurveError, "fit", None),
 }
 

@@ -33,6 +33,9 @@ pub fn run(a: &GenerateArgs) -> Result<()> {
         )?;
         return write_pipe(a, &with_outliers(a, s)?);
     }
+    if a.shape.eq_ignore_ascii_case("surface") {
+        return write_surface(a);
+    }
     if let Ok(shape) = a.shape.parse::<Shape2>() {
         write(a, &with_outliers(a, generate::curve2(shape, &params)?)?)
     } else if let Ok(shape) = a.shape.parse::<Shape3>() {
@@ -157,5 +160,71 @@ fn write_pipe(a: &GenerateArgs, s: &Synthetic<3>) -> Result<()> {
         s.mean_half_thickness,
         a.output.display()
     );
+    Ok(())
+}
+
+/// `generate surface`: a kinematic surface with normals; the truth written with `--truth` is
+/// the profile placed in its half-plane in space.
+fn write_surface(a: &GenerateArgs) -> Result<()> {
+    use cloudcurve::generate::kinematic::{kinematic_surface, KinematicParams, KinematicShape};
+    let Some(shape) = KinematicShape::from_name(&a.surface.to_ascii_lowercase()) else {
+        bail!(
+            "--surface {:?}: expected one of vase, bottle, bowl, torus, goblet, screw, spring",
+            a.surface
+        );
+    };
+    let params = KinematicParams::default()
+        .with_points(a.points)
+        .with_noise(a.noise)
+        .with_normal_noise(a.normal_noise)
+        .with_coverage_deg(a.coverage)
+        .with_seed(a.seed);
+    let k = kinematic_surface(shape, &params)?;
+    let centre: Vec<[f64; 3]> = k
+        .profile
+        .iter()
+        .map(|p| {
+            std::array::from_fn(|i| {
+                k.axis_point[i] + p[0] * k.reference[i] + p[1] * k.axis_direction[i]
+            })
+        })
+        .collect();
+    let s = Synthetic {
+        name: k.name.clone(),
+        points: k.points,
+        centre,
+        closed: k.closed,
+        mean_half_thickness: k.noise,
+        max_half_thickness: k.noise,
+        normals: Some(k.normals),
+    };
+    let comment = format!(
+        "cloudcurve generate surface --surface {} n={} seed={} coverage={} noise={} normal-noise={} axis-point={:?} axis-direction={:?} pitch={}",
+        shape.name(),
+        s.points.len(),
+        a.seed,
+        a.coverage,
+        a.noise,
+        a.normal_noise,
+        k.axis_point,
+        k.axis_direction,
+        k.pitch
+    );
+    let cloud = encode_oriented(&a.output, &s, &comment)?;
+    write_with_truth(a, cloud, &s.centre, &comment)?;
+    if !a.quiet {
+        eprintln!(
+            "cloudcurve: wrote {} points with normals of {} ({}, pitch {:.6}) to {}",
+            s.points.len(),
+            s.name,
+            if k.pitch == 0.0 {
+                "surface of revolution"
+            } else {
+                "helical surface"
+            },
+            k.pitch,
+            a.output.display()
+        );
+    }
     Ok(())
 }

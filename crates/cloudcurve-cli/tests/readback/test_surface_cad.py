@@ -153,7 +153,22 @@ def swept_dir(tmp_path_factory):
     d = tmp_path_factory.mktemp("swept")
     p = subprocess.run([str(CASES_BIN), str(d)], capture_output=True, text=True)
     assert p.returncode == 0, f"{CASES_BIN}: {p.stderr}"
+    # Two cases from the command line itself: generated scans, reconstructed by `revolve`.
+    cli = os.environ.get("CLOUDCURVE_BIN", str(ROOT / "target" / "release" / "cloudcurve"))
+    if Path(cli).exists():
+        for surface in CLI_SURFACES:
+            xyz = d / f"{surface}.xyz"
+            for args in (
+                ["generate", "surface", "--surface", surface, "-n", "4000", "-o", str(xyz), "-q"],
+                ["revolve", str(xyz), "-o", str(d / f"cli-{surface}.json"), "-q",
+                 "--cad", str(d / f"cli-{surface}.igs"), "--cad", str(d / f"cli-{surface}.step")],
+            ):
+                p = subprocess.run([cli, *args], capture_output=True, text=True)
+                assert p.returncode == 0, f"{cli} {' '.join(args)}: {p.stderr}"
     return d
+
+
+CLI_SURFACES = ["bottle", "spring"]
 
 
 CASE_NAMES = [
@@ -164,11 +179,14 @@ CASE_NAMES = [
     "helical-open",
     "helical-closed",
 ]
+CASE_NAMES_ALL = CASE_NAMES + [f"cli-{s}" for s in CLI_SURFACES]
 
 
-@pytest.fixture(params=CASE_NAMES)
+@pytest.fixture(params=CASE_NAMES_ALL)
 def swept(request, swept_dir):
     path = swept_dir / f"{request.param}.json"
+    if request.param.startswith("cli-") and not path.exists():
+        pytest.skip("no cloudcurve binary ($CLOUDCURVE_BIN)")
     assert path.exists(), f"no case {request.param} in {swept_dir}"
     return Swept.read(path)
 
@@ -187,7 +205,7 @@ def record(check, case, error, points):
 
 
 def test_cases_cover_revolutions_and_helices(swept_dir):
-    cases = [Swept.read(p) for p in sorted(swept_dir.glob("*.json"))]
+    cases = [Swept.read(p) for p in sorted(swept_dir.glob("*.json")) if not p.stem.startswith("cli-")]
     assert {c.name for c in cases} == set(CASE_NAMES)
     kinds = {(c.helical, c.closed, c.helical or c.sweep >= 2 * np.pi) for c in cases}
     assert kinds == {

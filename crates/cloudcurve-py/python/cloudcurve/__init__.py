@@ -31,6 +31,7 @@ measured values::
     │   ├── WalkIncompleteError     reached, h
     │   └── TooFewOrderedError      ordered, h
     ├── NotAPipeError               criterion, value, bound, threshold, reason
+    ├── NotKinematicError           criterion, value, bound, threshold, reason
     └── FitError                    radius, periodic, control_points, degree, points
 """
 
@@ -47,6 +48,7 @@ from ._native import (
     InvalidParameterError,
     NonFiniteError,
     NotAPipeError,
+    NotKinematicError,
     NotCurveLikeError,
     NotElongatedError,
     Pipe,
@@ -61,6 +63,8 @@ from ._native import (
     graph,
     pipe,
     reconstruct,
+    revolve,
+    Revolve,
 )
 
 __all__ = [
@@ -77,6 +81,7 @@ __all__ = [
     "InvalidParameterError",
     "NonFiniteError",
     "NotAPipeError",
+    "NotKinematicError",
     "NotCurveLikeError",
     "NotElongatedError",
     "Pipe",
@@ -90,4 +95,6 @@ __all__ = [
     "graph",
     "pipe",
     "reconstruct",
+    "revolve",
+    "Revolve",
 ]

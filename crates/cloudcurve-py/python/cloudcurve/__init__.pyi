@@ -23,6 +23,7 @@ __all__ = [
     "InvalidParameterError",
     "NonFiniteError",
     "NotAPipeError",
+    "NotKinematicError",
     "NotCurveLikeError",
     "NotElongatedError",
     "Pipe",
@@ -36,6 +37,8 @@ __all__ = [
     "graph",
     "pipe",
     "reconstruct",
+    "revolve",
+    "Revolve",
 ]
 
 __version__: str
@@ -156,6 +159,16 @@ class NotAPipeError(CloudcurveError):
     """A pipe criterion failed (§6; ``kind == "not_a_pipe"``): ``value`` had to be at least
     (``bound == "min"``) or at most (``"max"``) ``threshold``; ``bound`` is ``None`` and
     ``value``/``threshold`` NaN for a criterion without a number (``"spine"``)."""
+
+    value: float
+    bound: Optional[Literal["min", "max"]]
+    threshold: float
+    reason: str
+
+class NotKinematicError(CloudcurveError):
+    """:func:`revolve` refused the points (``kind == "not_kinematic"``): ``criterion`` is
+    ``"plane"`` or ``"sphere"`` (no unique axis), ``"free_form"`` or ``"profile"``; ``bound``
+    is ``None`` and ``value``/``threshold`` NaN for ``"profile"``."""
 
     value: float
     bound: Optional[Literal["min", "max"]]
@@ -608,6 +621,90 @@ def pipe(
     seed: int = 0,
 ) -> Pipe:
     """Reconstructs a pipe surface from points with or without normals (Lee 2000, §6)."""
+
+@final
+class Revolve:
+    """The result of :func:`revolve`: kind, axis, pitch, profile and surface error (Fig. 1)."""
+
+    @property
+    def kind(self) -> Literal["revolution", "helical"]:
+        """``"revolution"`` or ``"helical"``."""
+
+    @property
+    def axis_point(self) -> npt.NDArray[np.float64]:
+        """A point of the axis (``z = 0`` of the profile)."""
+
+    @property
+    def axis_direction(self) -> npt.NDArray[np.float64]:
+        """Unit direction of the axis."""
+
+    @property
+    def reference(self) -> npt.NDArray[np.float64]:
+        """Unit vector perpendicular to the axis: the half-plane of the profile."""
+
+    @property
+    def pitch(self) -> float:
+        """Translation along the axis per radian (0 for a surface of revolution)."""
+
+    @property
+    def lead(self) -> Optional[float]:
+        """The lead a helical profile is wrapped by (``None`` when unwrapped)."""
+
+    @property
+    def sweep(self) -> tuple[float, float]:
+        """Swept angles of the rebuilt surface."""
+
+    @property
+    def angular_coverage_deg(self) -> float:
+        """Angle the points cover about the axis, in degrees."""
+
+    @property
+    def profile(self) -> Curve:
+        """The profile curve in the half-plane ``(rho, z)``."""
+
+    @property
+    def closed(self) -> bool:
+        """Whether the profile is closed."""
+
+    @property
+    def profile_samples(self) -> npt.NDArray[np.float64]:
+        """The profile's samples ``(rho, z)``."""
+
+    @property
+    def profile_cloud(self) -> npt.NDArray[np.float64]:
+        """Every input point in the half-plane ``(rho, z)``."""
+
+    @property
+    def surface_distances(self) -> npt.NDArray[np.float64]:
+        """Each input point's distance to the rebuilt surface."""
+
+    @property
+    def surface_error(self) -> dict[str, Any]:
+        """The result's ``surface_error`` object."""
+
+    @property
+    def normals_estimated(self) -> bool:
+        """Whether the normals were estimated."""
+
+    @property
+    def diagnostics(self) -> dict[str, Any]:
+        """The result's ``diagnostics`` object."""
+
+    def mesh(self, segments: int = 96) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.int64]]:
+        """The rebuilt surface as ``(vertices, faces)``."""
+
+    def to_json(self, timings: bool = False, per_point: bool = False) -> str:
+        """The ``cloudcurve-revolve`` JSON document."""
+
+def revolve(
+    points: npt.ArrayLike,
+    normals: Optional[npt.ArrayLike] = None,
+    *,
+    kind: Optional[Literal["revolution", "helical"]] = None,
+    refine_points: int = 6000,
+    seed: int = 0,
+) -> Revolve:
+    """Reconstructs a surface of revolution or a helical surface (Lee 2000, Fig. 1)."""
 
 def generate(
     shape: str,

@@ -231,7 +231,7 @@ pub fn sphere_fit(points: &[Point<3>]) -> Option<(Point<3>, Real, Real)> {
     let s = super::fit::solve(m, b)?;
     let c = [s[0], s[1], s[2]];
     let r2 = s[3] + dot(&c, &c);
-    if !(r2 > 0.0) {
+    if r2.is_nan() || r2 <= 0.0 {
         return None;
     }
     let r = r2.sqrt();

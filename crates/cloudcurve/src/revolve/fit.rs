@@ -70,7 +70,8 @@ pub(crate) fn solve(mut m: Vec<Vec<Real>>, mut b: Vec<Real>) -> Option<Vec<Real>
     let n = b.len();
     for col in 0..n {
         let piv = (col..n).max_by(|&i, &j| m[i][col].abs().total_cmp(&m[j][col].abs()))?;
-        if !(m[piv][col].abs() > 1e-300) {
+        let pivot = m[piv][col].abs();
+        if pivot.is_nan() || pivot <= 1e-300 {
             return None;
         }
         m.swap(col, piv);
@@ -131,6 +132,15 @@ fn wrap_into_window(
     }
 }
 
+/// The mapped cloud, the profile's indexes (with the copies one lead up and down), their
+/// polylines, and whether the profile is closed.
+type ProfileFit = (
+    Vec<Point<2>>,
+    Vec<PolylineIndex<2>>,
+    Vec<Vec<Point<2>>>,
+    bool,
+);
+
 /// The profile of the current motion: maps (and for a wrapped helical model, wraps) the
 /// points into the half-plane and runs the curve pipeline there. Returns the mapped cloud and
 /// the profile polyline with its copies shifted by ± the lead.
@@ -140,12 +150,7 @@ fn profile(
     state: &mut Unwrapped,
     lead: Option<Real>,
     params: &ReconstructParams,
-) -> Result<(
-    Vec<Point<2>>,
-    Vec<PolylineIndex<2>>,
-    Vec<Vec<Point<2>>>,
-    bool,
-)> {
+) -> Result<ProfileFit> {
     if let Some(lead) = lead {
         let z: Vec<Real> = points.iter().map(|x| h.map(x).z).collect();
         let z0 = wrap_start(&z, lead);

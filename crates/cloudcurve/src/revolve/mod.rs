@@ -105,7 +105,7 @@ pub const CYLINDER_AXIAL_RMS: Real = 0.05;
 pub const HELICAL_THICKNESS_RATIO: Real = 1.5;
 
 /// Points used (a seeded sample) to refine the motion. The final profile uses every point.
-pub const REFINE_POINTS: usize = 20_000;
+pub const REFINE_POINTS: usize = 6_000;
 
 /// Neighbours of the local roughness estimate.
 const ROUGHNESS_NEIGHBOURS: usize = 12;
@@ -650,11 +650,16 @@ pub fn revolve_with(
     // An open end near the axis is carried onto it (a surface of revolution is closed there);
     // "Near": within 1.5 of the profile pipeline's neighbourhood radii h, or within 5 h when
     // heading towards the axis: its ends retreat by 1–3 h, and by area the points thin out
-    // towards the axis (ρ dθ ds).
+    // towards the axis (ρ dθ ds); never further than 3 % (10 % heading in) of the RMS size,
+    // so that a rim or a hole is not closed.
     let ends_on_axis = match kind {
         Kind::Revolution => {
             let h = profile.cloud.params.h;
-            profile::carry_ends_to_axis(&mut profile, (1.5 * h).max(0.01 * rms), 5.0 * h)?
+            profile::carry_ends_to_axis(
+                &mut profile,
+                (1.5 * h).clamp(0.01 * rms, 0.03 * rms),
+                (5.0 * h).min(0.1 * rms),
+            )?
         }
         Kind::Helical => [false, false],
     };

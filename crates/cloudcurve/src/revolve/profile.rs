@@ -13,7 +13,7 @@ use crate::reconstruct::Reconstruction;
 ///
 /// # Algorithm
 /// An end is near the axis when `ρ < close`, or when `ρ < reach` and the curve arrives there
-/// heading towards the axis (its tangent within 60° of the inward radial direction: a
+/// heading towards the axis (its tangent within 45° of the inward radial direction: a
 /// bottle's base, not a rim). Such an end is continued along its tangent to `ρ = 0` when the tangent heads
 /// towards the axis (at least 12° from parallel to it), else straight across to `(0, z)`; fit
 /// points are added along that piece at the fit points' own spacing, and the B-spline is
@@ -50,7 +50,7 @@ pub fn carry_ends_to_axis(
     let last = spline.evaluate(u1);
     let d0 = spline.derivative(u0, 1);
     let d1 = spline.derivative(u1, 1);
-    let inward = |d: Point<2>| normalize(&d).is_some_and(|t| t[0] < -0.5);
+    let inward = |d: Point<2>| normalize(&d).is_some_and(|t| t[0] < -0.7);
     let near = |p: Point<2>, outward: Point<2>| p[0] < close || (p[0] < reach && inward(outward));
     let on = [near(first, [-d0[0], -d0[1]]), near(last, d1)];
     if on == [false, false] {

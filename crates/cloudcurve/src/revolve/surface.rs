@@ -7,7 +7,7 @@ use crate::point::{Point, Real};
 use std::f64::consts::TAU;
 
 /// Most profile vertices in a mesh (the profile's samples are thinned evenly to this).
-pub const MAX_PROFILE_VERTICES: usize = 400;
+pub const MAX_PROFILE_VERTICES: usize = 200;
 
 impl Revolve {
     /// The rebuilt surface as a triangle mesh: the profile's samples (at most
@@ -162,7 +162,7 @@ impl Revolve {
             self.surface_error.mean,
             self.surface_error.max,
         );
-        let step = self.profile_cloud.len().div_ceil(20_000).max(1);
+        let step = self.profile_cloud.len().div_ceil(6_000).max(1);
         let cloud: Vec<Point<2>> = self.profile_cloud.iter().step_by(step).copied().collect();
         let top = crate::plot::Figure::new(format!(
             "{title}: (a) the points in the half-plane (ρ, z) and the profile"
@@ -177,7 +177,7 @@ impl Revolve {
         let samples = &self.profile.curve.samples;
         let (start, end) = (self.sweep[0], self.sweep[1]);
         let turns = ((end - start) / TAU).max(1e-9);
-        let meridians = (12.0 * turns).ceil().clamp(1.0, 240.0) as usize;
+        let meridians = (12.0 * turns).ceil().clamp(1.0, 120.0) as usize;
         let mut lines: Vec<Vec<Point<3>>> = Vec::new();
         for k in 0..meridians {
             let theta = start + (end - start) * k as Real / meridians as Real;
@@ -188,7 +188,7 @@ impl Revolve {
                     .collect(),
             );
         }
-        let along = (64.0 * turns).ceil().clamp(16.0, 4096.0) as usize;
+        let along = (48.0 * turns).ceil().clamp(16.0, 1024.0) as usize;
         for j in 0..8 {
             let p = samples[(j * (samples.len() - 1)) / 7];
             lines.push(
@@ -205,7 +205,7 @@ impl Revolve {
         }
         let points: Vec<Point<3>> = {
             let mapped = &self.profile_cloud;
-            let step = mapped.len().div_ceil(5_000).max(1);
+            let step = mapped.len().div_ceil(3_000).max(1);
             mapped
                 .iter()
                 .zip(&self.angles)
