@@ -5,7 +5,7 @@ use super::util::{cloudcurve, command, sample_cloud, stderr, Dir};
 #[test]
 fn help_of_every_command_has_an_example() {
     let d = Dir::new("help");
-    for cmd in ["reconstruct", "generate", "pipe"] {
+    for cmd in ["reconstruct", "generate", "pipe", "revolve"] {
         let o = cloudcurve(&[cmd, "--help"], d.root());
         assert!(o.status.success());
         let text = String::from_utf8_lossy(&o.stdout);
@@ -864,4 +864,77 @@ fn progress_is_drawn_only_on_a_terminal_and_never_with_quiet() {
         }
     }
     assert_eq!(d.read("t.json"), d.read("a.json"));
+}
+
+#[test]
+fn revolve_rebuilds_a_generated_surface_and_refuses_a_plane() {
+    let d = Dir::new("revolve");
+    let o = cloudcurve(
+        &[
+            "generate",
+            "surface",
+            "--surface",
+            "torus",
+            "-n",
+            "3000",
+            "-o",
+            "torus.xyz",
+            "-q",
+        ],
+        d.root(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let args = [
+        "revolve",
+        "torus.xyz",
+        "-o",
+        "torus.json",
+        "--svg",
+        "torus.svg",
+        "--mesh",
+        "torus.obj",
+        "--profile-cad",
+        "profile.dxf",
+        "--cad",
+        "torus.step",
+    ];
+    let o = cloudcurve(&args, d.root());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let doc: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(d.root().join("torus.json")).unwrap()).unwrap();
+    assert_eq!(doc["format"], "cloudcurve-revolve");
+    assert_eq!(doc["kind"], "revolution");
+    assert_eq!(doc["pitch"], 0.0);
+    assert_eq!(doc["profile"]["closed"], true);
+    for f in ["torus.svg", "torus.obj", "profile.dxf", "torus.step"] {
+        assert!(d.root().join(f).metadata().unwrap().len() > 100, "{f}");
+    }
+    // The same input gives the same bytes.
+    let first = std::fs::read(d.root().join("torus.json")).unwrap();
+    assert!(cloudcurve(&args, d.root()).status.success());
+    assert_eq!(first, std::fs::read(d.root().join("torus.json")).unwrap());
+
+    // A plane: refused by name, exit status 2, no output.
+    let plane: String = (0..400)
+        .map(|i| {
+            format!(
+                "{} {} 0 0 0 1\n",
+                (i % 20) as f64 * 0.05,
+                (i / 20) as f64 * 0.05
+            )
+        })
+        .collect();
+    d.write("plane.xyz", &plane);
+    let o = cloudcurve(&["revolve", "plane.xyz", "-o", "plane.json"], d.root());
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("plane"), "{}", stderr(&o));
+    assert!(!d.root().join("plane.json").exists());
+    // A surface cannot go to DXF: refused before any work.
+    let o = cloudcurve(
+        &["revolve", "torus.xyz", "-o", "t.json", "--cad", "t.dxf"],
+        d.root(),
+    );
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("--profile-cad"), "{}", stderr(&o));
+    assert!(!d.root().join("t.json").exists());
 }

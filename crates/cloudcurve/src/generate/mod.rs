@@ -13,6 +13,8 @@
 //! * **outlines with sharp corners** ([`outline::outline2`]): polygons, a star, an L, a
 //!   zig-zag, a D and a rounded rectangle, in a uniform band or with Gaussian noise, with their
 //!   corners;
+//! * **kinematic surfaces** ([`kinematic::kinematic_surface`]): surfaces of revolution and
+//!   helical surfaces with known axis, pitch and profile, for `revolve` (the paper's Fig. 1);
 //! * **sparse, noisy sketches** ([`sketch::sketch2`]): a circle, an ellipse, a blob, an arc,
 //!   an S, a sine and a fish with a forked tail, for clouds of a few hundred points whose noise
 //!   band is a sizeable share of the length.

@@ -20,7 +20,7 @@ pub const STEPS: usize = 4;
 /// of the cloud's RMS size. A shorter lead is a fine thread (unwrapped, its profile is the
 /// whole zig-zag along the part, still one curve) or noise in the pitch of a surface of
 /// revolution (wrapping it would fold the profile onto itself).
-pub const WRAP_MIN_LEAD: Real = 0.05;
+pub const WRAP_MIN_LEAD: Real = 0.1;
 
 /// How a model fitted: its motion (unit frame), and the thickness of its profile band.
 #[derive(Debug, Clone)]
@@ -34,6 +34,8 @@ pub struct ModelFit {
     pub angle: Real,
     /// Gauss–Newton steps taken (accepted or not).
     pub steps: usize,
+    /// Whether the profile was wrapped modulo the lead in the last round.
+    pub wrapped: bool,
 }
 
 /// Per-point state of the map into the half-plane: the total angle (unwrapped across turns,
@@ -247,14 +249,43 @@ pub fn refine_motion(
     let mut steps = 0;
     let mut thickness = Real::NAN;
     let mut angle = Real::NAN;
+    let mut wrapped = false;
     for _round in 0..ROUNDS {
         let h = HalfPlane::new(motion, reference);
-        let lead = if helical {
+        // A helical model is wrapped modulo the lead when, unwrapped, its points span more
+        // than 1.5 leads along the axis (several turns: a spring's coils, a thread's teeth);
+        // else (a patch of less than a turn) it is mapped as it is. When that is no curve,
+        // the other choice is tried.
+        let wrap = if helical {
             wrap_lead(motion.pitch, 1.0)
         } else {
             None
         };
-        let (_cloud, copies, polylines, closed) = profile(&h, points, &mut state, lead, params)?;
+        let lead = wrap.filter(|&l| {
+            let (lo, hi) =
+                points
+                    .iter()
+                    .fold((Real::INFINITY, Real::NEG_INFINITY), |(lo, hi), x| {
+                        let z = h.map(x).z;
+                        (lo.min(z), hi.max(z))
+                    });
+            hi - lo > 1.5 * l
+        });
+        let (fitted, used) = match profile(&h, points, &mut state, lead, params) {
+            Ok(f) => (f, lead),
+            Err(e) => {
+                let other = if lead.is_some() { None } else { wrap };
+                if other.is_none() && lead.is_none() {
+                    return Err(e);
+                }
+                (
+                    profile(&h, points, &mut state, other, params).map_err(|_| e)?,
+                    other,
+                )
+            }
+        };
+        wrapped = used.is_some();
+        let (_cloud, copies, polylines, closed) = fitted;
         let mut lambda = 1e-3;
         for _step in 0..=STEPS {
             // Residuals at the current motion, with feet, scales and weights fixed.
@@ -372,5 +403,58 @@ pub fn refine_motion(
         thickness,
         angle,
         steps,
+        wrapped,
     })
+}
+
+/// Candidate pitches of [`search_pitch`] on each side of 0.
+pub const PITCH_CANDIDATES: usize = 200;
+
+/// The pitch whose unwrapped map into the half-plane occupies the fewest cells of a grid of
+/// side `cell`: a global search that the noisy normals' linear complex cannot give (its
+/// pitch may be off by its own size, or of the wrong sign, with estimated normals). The
+/// candidates are `start.pitch` and `k · p_max / PITCH_CANDIDATES` for
+/// `|k| ≤ PITCH_CANDIDATES`, where `p_max` moves the points by their whole extent along the
+/// axis in one turn. Unwrapped, the right pitch maps a helical surface onto thin curves (a
+/// spring's coils onto stacked loops, a thread onto its zig-zag) and any other smears them;
+/// a surface of revolution is thinnest at 0. Ties go to the smaller `|p|`.
+pub fn search_pitch(points: &[Point<3>], start: &Motion, reference: &Point<3>, cell: Real) -> Real {
+    let h0 = HalfPlane::new(*start, reference);
+    let mapped: Vec<(Real, Real, Real)> = points
+        .iter()
+        .map(|x| {
+            let m = h0.map(x);
+            (m.rho, m.z + start.pitch * m.theta, m.theta)
+        })
+        .collect();
+    let (lo, hi) = mapped
+        .iter()
+        .fold((Real::INFINITY, Real::NEG_INFINITY), |(lo, hi), m| {
+            (lo.min(m.1), hi.max(m.1))
+        });
+    let p_max = (hi - lo).max(cell) / TAU;
+    let occupancy = |p: Real| -> usize {
+        let mut cells: Vec<(i64, i64)> = mapped
+            .iter()
+            .map(|&(rho, along, theta)| {
+                (
+                    (rho / cell).floor() as i64,
+                    ((along - p * theta) / cell).floor() as i64,
+                )
+            })
+            .collect();
+        cells.sort_unstable();
+        cells.dedup();
+        cells.len()
+    };
+    let n = PITCH_CANDIDATES as i64;
+    let mut best = (occupancy(start.pitch), start.pitch.abs(), start.pitch);
+    for k in -n..=n {
+        let p = k as Real * p_max / n as Real;
+        let o = occupancy(p);
+        if (o, p.abs()) < (best.0, best.1) {
+            best = (o, p.abs(), p);
+        }
+    }
+    best.2
 }

@@ -60,7 +60,9 @@ use crate::error::{Bound, Error, Result};
 use crate::linalg::{centroid, principal_axes};
 use crate::metrics::{distance_summary, Distances, PolylineIndex};
 use crate::neighbours::NeighbourIndex;
-use crate::pipe::normals::{estimate_normals, unit_normals};
+#[cfg(doc)]
+use crate::pipe::normals::estimate_normals;
+use crate::pipe::normals::unit_normals;
 use crate::point::{add_scaled, dist2, scale, sub, validate_finite, Point, Real};
 use crate::reconstruct::{reconstruct_with, ReconstructParams, Reconstruction};
 use serde::Serialize;
@@ -103,6 +105,10 @@ pub const CYLINDER_AXIAL_RMS: Real = 0.05;
 /// Helical is chosen when fixing the pitch at 0 leaves the profile band at least this many
 /// times thicker than the fitted pitch does.
 pub const HELICAL_THICKNESS_RATIO: Real = 1.5;
+
+/// A pitch is significant when it moves the points along the axis, over the angles the scan
+/// covers, by more than this many times the profile band's thickness.
+pub const PITCH_SIGNIFICANCE: Real = 2.0;
 
 /// Points used (a seeded sample) to refine the motion. The final profile uses every point.
 pub const REFINE_POINTS: usize = 6_000;
@@ -362,6 +368,55 @@ fn roughness(points: &[Point<3>]) -> Result<Real> {
     Ok(complex::median(&mut d))
 }
 
+/// Fewest and most neighbours of the normal estimate ([`estimate_normals_adaptive`]).
+pub const NORMAL_NEIGHBOURS: [usize; 2] = [16, 96];
+
+/// Unsigned unit normals by local PCA over a neighbourhood wide enough for the noise: a
+/// neighbourhood a few times the spacing (the fixed-count estimate of the pipe's
+/// [`estimate_normals`]) fits the noise, not the surface, once the noise is comparable with
+/// the spacing (dense scans), and such normals point every way.
+///
+/// # Algorithm
+/// On a sample of 2,000 points, the median radius `R₁₆` of the 16 nearest neighbours and the
+/// median distance `r` of a point from their plane; the neighbourhood wanted has radius
+/// `R = max(R₁₆, 4 r)`, i.e. `k = 16 (R/R₁₆)²` neighbours (a surface's neighbour count grows
+/// with the area), clamped to [`NORMAL_NEIGHBOURS`]. Then every point's normal is the
+/// eigenvector of the least eigenvalue of its `k` neighbours' covariance. `O(n k log n)`.
+pub fn estimate_normals_adaptive(points: &[Point<3>], index: &NeighbourIndex<3>) -> Vec<Point<3>> {
+    use rayon::prelude::*;
+    let [lo, hi] = NORMAL_NEIGHBOURS;
+    let probe = sample(points.len(), 2000, 0x6e6f_726d);
+    let (mut radii, mut planes): (Vec<Real>, Vec<Real>) = probe
+        .par_iter()
+        .map(|&i| {
+            let nb = index.nearest(&points[i], lo + 1);
+            let it = || nb.iter().map(|&(j, _)| points[j]);
+            let c = centroid(it());
+            let e = principal_axes(it(), &c);
+            (
+                nb.last().map_or(0.0, |&(_, d)| d),
+                e.values[2].max(0.0).sqrt(),
+            )
+        })
+        .unzip();
+    let r16 = complex::median(&mut radii);
+    let plane = complex::median(&mut planes);
+    let k = if r16 > 0.0 {
+        let want = r16.max(4.0 * plane);
+        ((lo as Real * (want / r16).powi(2)).ceil() as usize).clamp(lo, hi)
+    } else {
+        lo
+    };
+    points
+        .par_iter()
+        .map(|p| {
+            let nb = index.nearest(p, k + 1);
+            let it = || nb.iter().map(|&(j, _)| points[j]);
+            principal_axes(it(), &centroid(it())).vectors[2]
+        })
+        .collect()
+}
+
 /// A seeded sample of `k` of `n` indices, sorted (all of them when `k ≥ n`).
 fn sample(n: usize, k: usize, seed: u64) -> Vec<usize> {
     let mut idx: Vec<usize> = (0..n).collect();
@@ -383,7 +438,8 @@ fn sample(n: usize, k: usize, seed: u64) -> Vec<usize> {
 /// # Algorithm
 /// 1. The points are moved to their median centre and scaled to unit RMS size (the fits below
 ///    are then invariant to the cloud's placement and scale). Normals: given ones normalised,
-///    else estimated by local PCA ([`estimate_normals`]); their signs never matter.
+///    else estimated by local PCA over a neighbourhood wide enough for the noise
+///    ([`estimate_normals_adaptive`]); their signs never matter.
 /// 2. `plane` ([`MIN_NORMAL_SPREAD`]), then the linear complex ([`complex::linear_complex`]),
 ///    then `sphere` ([`SPHERE_ANGLES`]) and `free_form` ([`MAX_MEDIAN_ANGLE`]).
 /// 3. A cylinder ([`CYLINDER_AXIAL_RMS`]) is a revolution. Otherwise the motion is refined
@@ -456,7 +512,10 @@ pub fn revolve_with(
     progress.start("normals", 1);
     let (normals, normals_estimated) = match normals {
         Some(v) => (unit_normals(n, v)?, false),
-        None => (estimate_normals(&unit, &NeighbourIndex::new(&unit)?), true),
+        None => (
+            estimate_normals_adaptive(&unit, &NeighbourIndex::new(&unit)?),
+            true,
+        ),
     };
     progress.finish();
 
@@ -532,8 +591,15 @@ pub fn revolve_with(
             &refine_params,
         )
     });
+    // The helical model starts from the complex's pitch and from the pitch of a global
+    // search (cells of twice the roughness).
+    let searched = Motion {
+        pitch: fit::search_pitch(&sub_points, &start, &reference, (2.0 * rough).max(0.005)),
+        ..start
+    };
+    // Both starts are refined when they differ; the thinner band wins.
     let hel = want_helical.then(|| {
-        fit::refine_motion(
+        let from_complex = fit::refine_motion(
             &sub_points,
             &sub_normals,
             start,
@@ -541,7 +607,24 @@ pub fn revolve_with(
             true,
             !normals_estimated,
             &refine_params,
-        )
+        );
+        if (searched.pitch - start.pitch).abs() <= 0.01 * start.pitch.abs() {
+            return from_complex;
+        }
+        let from_search = fit::refine_motion(
+            &sub_points,
+            &sub_normals,
+            searched,
+            &reference,
+            true,
+            !normals_estimated,
+            &refine_params,
+        );
+        match (from_complex, from_search) {
+            (Ok(a), Ok(b)) => Ok(if b.thickness < a.thickness { b } else { a }),
+            (Ok(a), Err(_)) => Ok(a),
+            (Err(_), b) => b,
+        }
     });
     progress.finish();
     let report = |f: &fit::ModelFit| ModelReport {
@@ -569,10 +652,15 @@ pub fn revolve_with(
         }
     }
     let hel_ok = hel.as_ref().and_then(|r| r.as_ref().ok()).cloned();
+    let (covered, _) = coverage(&h0, &sub_points);
     let kind = match (params.kind, &rev_ok, &hel_ok) {
         (Some(k), _, _) => k,
         (None, Some(r), Some(h)) => {
-            if r.thickness > HELICAL_THICKNESS_RATIO * h.thickness {
+            // Helical when the rotation leaves the band clearly thicker and the pitch moves
+            // the points along the axis, over the angles scanned, by more than twice the
+            // band's thickness (a smaller pitch is noise: it could not be measured).
+            let significant = h.motion.pitch.abs() * covered > PITCH_SIGNIFICANCE * h.thickness;
+            if significant && r.thickness > HELICAL_THICKNESS_RATIO * h.thickness {
                 Kind::Helical
             } else {
                 Kind::Revolution
@@ -626,11 +714,21 @@ pub fn revolve_with(
     let (angular_coverage, middle) = coverage(&h, points);
     let reference = sub(&h.point_at(1.0, 0.0, middle), &h.point_at(0.0, 0.0, middle));
     let h = HalfPlane::new(motion, &reference);
+    let mapped: Vec<motion::Mapped> = points.iter().map(|x| h.map(x)).collect();
+    // A helical profile is wrapped into one period when the refinement had to wrap it, or
+    // when unwrapped it spans more than 1.5 leads along the axis (a screw thread of several
+    // turns: one tooth is its profile).
     let lead = match kind {
-        Kind::Helical => fit::wrap_lead(motion.pitch, rms),
+        Kind::Helical => fit::wrap_lead(motion.pitch, rms).filter(|&l| {
+            let lo = mapped.iter().map(|u| u.z).fold(Real::INFINITY, Real::min);
+            let hi = mapped
+                .iter()
+                .map(|u| u.z)
+                .fold(Real::NEG_INFINITY, Real::max);
+            model.wrapped || hi - lo > 1.5 * l
+        }),
         Kind::Revolution => None,
     };
-    let mapped: Vec<motion::Mapped> = points.iter().map(|x| h.map(x)).collect();
     let z0 = lead.map(|l| fit::wrap_start(&mapped.iter().map(|u| u.z).collect::<Vec<_>>(), l));
     let mut angles = Vec::with_capacity(n);
     let mut profile_cloud = Vec::with_capacity(n);
