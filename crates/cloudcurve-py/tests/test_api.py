@@ -56,7 +56,7 @@ def documented_attributes(cls):
 
 
 def test_every_exception_is_documented_and_exported():
-    assert len(EXCEPTIONS) == 13 and cloudcurve.CloudcurveError in EXCEPTIONS
+    assert len(EXCEPTIONS) == 14 and cloudcurve.CloudcurveError in EXCEPTIONS
     for cls in EXCEPTIONS:
         assert issubclass(cls, cloudcurve.CloudcurveError), cls
         assert cls.__name__ in cloudcurve.__doc__, cls  # the hierarchy in the package docstring

@@ -745,18 +745,32 @@ pub fn revolve_with(
     progress.finish();
     let mut profile =
         reconstruct_with(&profile_cloud, &params.profile, progress).map_err(not_a_profile)?;
+    // A wrapped profile that spans the whole period (a thread's tooth) meets itself across the
+    // window's edges: that is the period, not a closed curve. It is fitted open.
+    if let Some(l) = lead {
+        let c = &profile.curve.samples;
+        let lo = c.iter().map(|p| p[1]).fold(Real::INFINITY, Real::min);
+        let hi = c.iter().map(|p| p[1]).fold(Real::NEG_INFINITY, Real::max);
+        if profile.curve.closed && params.profile.closed.is_none() && hi - lo > 0.8 * l {
+            let mut open = params.profile.clone();
+            open.closed = Some(false);
+            profile = reconstruct_with(&profile_cloud, &open, progress).map_err(not_a_profile)?;
+        }
+    }
     // An open end near the axis is carried onto it (a surface of revolution is closed there);
     // "Near": within 1.5 of the profile pipeline's neighbourhood radii h, or within 5 h when
     // heading towards the axis: its ends retreat by 1–3 h, and by area the points thin out
-    // towards the axis (ρ dθ ds); never further than 3 % (10 % heading in) of the RMS size,
-    // so that a rim or a hole is not closed.
+    // towards the axis (ρ dθ ds); or where the cloud itself reaches the axis. Never further
+    // than 3 % (15 % heading in or supported) of the RMS size, so that a rim is not closed.
     let ends_on_axis = match kind {
         Kind::Revolution => {
             let h = profile.cloud.params.h;
             profile::carry_ends_to_axis(
                 &mut profile,
+                &profile_cloud,
                 (1.5 * h).clamp(0.01 * rms, 0.03 * rms),
-                (5.0 * h).min(0.1 * rms),
+                (5.0 * h).min(0.15 * rms),
+                0.15 * rms,
             )?
         }
         Kind::Helical => [false, false],

@@ -14,7 +14,9 @@ use crate::reconstruct::Reconstruction;
 /// # Algorithm
 /// An end is near the axis when `ρ < close`, or when `ρ < reach` and the curve arrives there
 /// heading towards the axis (its tangent within 45° of the inward radial direction: a
-/// bottle's base, not a rim). Such an end is continued along its tangent to `ρ = 0` when the tangent heads
+/// bottle's base, not a rim), or when `ρ < supported` and the cloud itself goes on to the
+/// axis: at least 5 points lie closer to the axis than half the end's `ρ`, within `ρ` of the
+/// end's height (a dense scan, whose band reaches the axis though the curve stops short). Such an end is continued along its tangent to `ρ = 0` when the tangent heads
 /// towards the axis (at least 12° from parallel to it), else straight across to `(0, z)`; fit
 /// points are added along that piece at the fit points' own spacing, and the B-spline is
 /// refitted through them with the profile's degree, tolerance and count rule. The end control
@@ -26,8 +28,10 @@ use crate::reconstruct::Reconstruction;
 /// The refit's (none in practice: the fit points only grew).
 pub fn carry_ends_to_axis(
     profile: &mut Reconstruction<2>,
+    cloud: &[Point<2>],
     close: Real,
     reach: Real,
+    supported: Real,
 ) -> Result<[bool; 2]> {
     let curve = &profile.curve;
     if curve.closed || curve.samples.len() < 2 {
@@ -51,7 +55,18 @@ pub fn carry_ends_to_axis(
     let d0 = spline.derivative(u0, 1);
     let d1 = spline.derivative(u1, 1);
     let inward = |d: Point<2>| normalize(&d).is_some_and(|t| t[0] < -0.7);
-    let near = |p: Point<2>, outward: Point<2>| p[0] < close || (p[0] < reach && inward(outward));
+    let goes_on = |p: Point<2>| {
+        p[0] < supported
+            && cloud
+                .iter()
+                .filter(|u| u[0] < 0.5 * p[0] && (u[1] - p[1]).abs() < p[0])
+                .take(5)
+                .count()
+                == 5
+    };
+    let near = |p: Point<2>, outward: Point<2>| {
+        p[0] < close || (p[0] < reach && inward(outward)) || goes_on(p)
+    };
     let on = [near(first, [-d0[0], -d0[1]]), near(last, d1)];
     if on == [false, false] {
         return Ok(on);
