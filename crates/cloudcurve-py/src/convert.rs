@@ -5,7 +5,7 @@ use cloudcurve::{Point, Real};
 use numpy::{PyArray1, PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
-use pyo3::types::{PyBool, PyDict, PyList, PyString};
+use pyo3::types::{PyBool, PyDict, PyList, PyString, PyTuple};
 use serde_json::Value;
 
 /// `obj` as a C-contiguous `float64` NumPy array: anything `numpy.asarray` accepts (lists,
@@ -191,4 +191,19 @@ pub fn json_to_py<'py>(py: Python<'py>, v: &Value) -> PyResult<Bound<'py, PyAny>
             dict.into_any()
         }
     })
+}
+
+/// A triangle mesh as the tuple ``(vertices (V, 3) float64, faces (F, 3) int64)``.
+pub fn mesh_tuple<'py>(
+    py: Python<'py>,
+    mesh: &cloudcurve::pipe::TubeMesh,
+) -> PyResult<Bound<'py, PyTuple>> {
+    let faces: Vec<i64> = mesh
+        .triangles
+        .iter()
+        .flatten()
+        .map(|&i| i64::from(i))
+        .collect();
+    let faces = PyArray1::from_vec(py, faces).reshape([mesh.triangles.len(), 3])?;
+    PyTuple::new(py, [points_array(py, &mesh.vertices)?, faces.into_any()])
 }

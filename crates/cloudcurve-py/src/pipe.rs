@@ -6,7 +6,6 @@ use crate::errors::library_error;
 use crate::reconstruction::{AnyRec, PyReconstruction};
 use cloudcurve::io::pipe_json;
 use cloudcurve::pipe::{reconstruct_pipe, Pipe, PipeParams, DEFAULT_MESH_SEGMENTS};
-use numpy::{PyArray1, PyArrayMethods};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
@@ -189,14 +188,7 @@ impl PyPipe {
         let mesh = py
             .detach(move || pipe.mesh(segments))
             .map_err(|e| library_error(py, e))?;
-        let faces: Vec<i64> = mesh
-            .triangles
-            .iter()
-            .flatten()
-            .map(|&i| i64::from(i))
-            .collect();
-        let faces = PyArray1::from_vec(py, faces).reshape([mesh.triangles.len(), 3])?;
-        PyTuple::new(py, [points_array(py, &mesh.vertices)?, faces.into_any()])
+        crate::convert::mesh_tuple(py, &mesh)
     }
 
     /// The ``cloudcurve-result`` document of a pipe (docs/METHOD.md §4.4), byte for byte what

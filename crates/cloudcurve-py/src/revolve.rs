@@ -6,7 +6,6 @@ use crate::curve::Curve;
 use crate::errors::{invalid, library_error};
 use cloudcurve::io::revolve_json;
 use cloudcurve::revolve::{revolve as revolve_points, Kind, Revolve, RevolveParams, REFINE_POINTS};
-use numpy::{PyArray1, PyArrayMethods};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
@@ -135,14 +134,7 @@ impl PyRevolve {
         let mesh = py
             .detach(move || r.mesh(segments))
             .map_err(|e| library_error(py, e))?;
-        let faces: Vec<i64> = mesh
-            .triangles
-            .iter()
-            .flatten()
-            .map(|&i| i64::from(i))
-            .collect();
-        let faces = PyArray1::from_vec(py, faces).reshape([mesh.triangles.len(), 3])?;
-        PyTuple::new(py, [points_array(py, &mesh.vertices)?, faces.into_any()])
+        crate::convert::mesh_tuple(py, &mesh)
     }
 
     /// The ``cloudcurve-revolve`` JSON document, as ``cloudcurve revolve`` writes it.

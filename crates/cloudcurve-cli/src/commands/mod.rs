@@ -37,6 +37,14 @@ pub fn about_input(err: cloudcurve::Error, source_name: &str) -> anyhow::Error {
     }
 }
 
+/// The format of every `--mesh` path, checked before any work is done.
+pub fn mesh_formats(paths: &[PathBuf]) -> Result<Vec<(PathBuf, cloudcurve::io::MeshFormat)>> {
+    paths
+        .iter()
+        .map(|p| Ok((p.clone(), cloudcurve::io::MeshFormat::from_path(p)?)))
+        .collect()
+}
+
 /// The format of every `--cad` path, checked before any work is done.
 pub fn cad_formats(paths: &[PathBuf]) -> Result<Vec<(PathBuf, CurveFormat)>> {
     paths

@@ -4,18 +4,14 @@ use super::{about_input, cad_description, cad_formats, push_cad_outputs, write_f
 use crate::args::PipeArgs;
 use crate::resolve::{mesh_segments, pipe_params, read_options};
 use anyhow::{bail, Result};
-use cloudcurve::io::{self, MeshFormat};
+use cloudcurve::io;
 use cloudcurve::pipe::reconstruct_pipe_with;
 use std::path::PathBuf;
 
 /// Runs the command.
 pub fn run(a: &PipeArgs) -> Result<()> {
     // Check the mesh extension before the (long) reconstruction.
-    let meshes = a
-        .mesh
-        .iter()
-        .map(|p| Ok((p.clone(), MeshFormat::from_path(p)?)))
-        .collect::<Result<Vec<_>>>()?;
+    let meshes = super::mesh_formats(&a.mesh)?;
     let cad = cad_formats(&a.cad)?;
     let options = read_options(a.max_points);
     let bars = crate::progress::Bars::new(a.quiet);

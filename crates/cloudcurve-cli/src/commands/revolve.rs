@@ -5,7 +5,7 @@ use crate::args::RevolveArgs;
 use crate::resolve::{read_options, revolve_params, DEFAULT_REVOLVE_SEGMENTS};
 use anyhow::{bail, Result};
 use cloudcurve::bspline::BSpline;
-use cloudcurve::io::{self, CadHeader, MeshFormat, SweptProfile};
+use cloudcurve::io::{self, CadHeader, SweptProfile};
 use cloudcurve::revolve::{revolve_with, Kind, Revolve};
 use std::path::PathBuf;
 
@@ -67,11 +67,7 @@ fn swept(r: &Revolve) -> SweptProfile {
 
 /// Runs the command.
 pub fn run(a: &RevolveArgs) -> Result<()> {
-    let meshes = a
-        .mesh
-        .iter()
-        .map(|p| Ok((p.clone(), MeshFormat::from_path(p)?)))
-        .collect::<Result<Vec<_>>>()?;
+    let meshes = super::mesh_formats(&a.mesh)?;
     let surfaces = surface_formats(&a.cad)?;
     let profile_cad = cad_formats(&a.profile_cad)?;
     let options = read_options(a.max_points);

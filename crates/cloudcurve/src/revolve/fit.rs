@@ -173,13 +173,7 @@ fn profile(
     let r = reconstruct(&cloud, params)?;
     let samples = r.curve.samples.clone();
     let closed = r.curve.closed;
-    let mut lines = vec![samples];
-    if let Some(lead) = lead {
-        for s in [-1.0, 1.0] {
-            let shifted: Vec<Point<2>> = lines[0].iter().map(|p| [p[0], p[1] + s * lead]).collect();
-            lines.push(shifted);
-        }
-    }
+    let lines = lead_copies(samples, lead);
     let copies = lines
         .iter()
         .map(|l| PolylineIndex::new(l, closed))
@@ -457,4 +451,17 @@ pub fn search_pitch(points: &[Point<3>], start: &Motion, reference: &Point<3>, c
         }
     }
     best.2
+}
+
+/// A profile polyline and, for a profile wrapped modulo `lead`, its copies one lead down and
+/// up (a point near the window's edge may be nearest to the profile across it).
+pub fn lead_copies(samples: Vec<Point<2>>, lead: Option<Real>) -> Vec<Vec<Point<2>>> {
+    let mut lines = vec![samples];
+    if let Some(l) = lead {
+        for s in [-1.0, 1.0] {
+            let shifted = lines[0].iter().map(|p| [p[0], p[1] + s * l]).collect();
+            lines.push(shifted);
+        }
+    }
+    lines
 }

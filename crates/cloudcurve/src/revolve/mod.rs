@@ -779,12 +779,7 @@ pub fn revolve_with(
     progress.start("surface distances", 1);
     let samples = &profile.curve.samples;
     let closed = profile.curve.closed;
-    let mut lines = vec![samples.clone()];
-    if let Some(l) = lead {
-        for s in [-1.0, 1.0] {
-            lines.push(samples.iter().map(|p| [p[0], p[1] + s * l]).collect());
-        }
-    }
+    let lines = fit::lead_copies(samples.clone(), lead);
     let indexes: Vec<PolylineIndex<2>> = lines
         .iter()
         .map(|l| PolylineIndex::new(l, closed))
