@@ -15,7 +15,8 @@ seeds=() dict=()
 case $target in
     read_text) seeds=(seeds/text); dict=(-dict=dict/text.dict) ;;
     read_ply) seeds=(seeds/ply); dict=(-dict=dict/ply.dict) ;;
-    read_sniffed) seeds=(seeds/text seeds/ply); dict=(-dict=dict/ply.dict) ;;
+    read_las) seeds=(seeds/las) ;;
+    read_sniffed) seeds=(seeds/text seeds/ply seeds/las); dict=(-dict=dict/ply.dict) ;;
 esac
 export RUSTC_BOOTSTRAP=1 RAYON_NUM_THREADS=1
 exec cargo fuzz run -a "$target" "$corpus" "${seeds[@]}" -- \

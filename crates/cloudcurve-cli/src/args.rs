@@ -200,13 +200,24 @@ pub struct ReconstructArgs {
     pub quiet: bool,
 }
 
+/// The reader flags every command that reads a cloud has (flattened into each).
+#[derive(Debug, Args)]
+pub struct ReadArgs {
+    /// Refuse input files with more points than this (a guard against absurd inputs).
+    #[arg(long, value_name = "N")]
+    pub max_points: Option<usize>,
+    /// LAS/LAZ input: keep only the points of these ASPRS classes (e.g. 14 wire conductors,
+    /// 13 wire guards, 2 ground); repeat or separate with commas [default: every point].
+    #[arg(long = "class", value_name = "N[,N...]", value_delimiter = ',')]
+    pub classes: Vec<u8>,
+}
+
 /// The flags `reconstruct` and `graph` share (flattened into both): the input limit, the
 /// seed and every outlier, thinning and fit flag.
 #[derive(Debug, Args)]
 pub struct PipelineArgs {
-    /// Refuse input files with more points than this (a guard against absurd inputs).
-    #[arg(long, value_name = "N")]
-    pub max_points: Option<usize>,
+    #[command(flatten)]
+    pub read: ReadArgs,
     /// Seed of every random choice (the ordering's start point).
     #[arg(long)]
     pub seed: Option<u64>,
@@ -424,9 +435,8 @@ pub struct PipeArgs {
     /// The pipe radius [default: estimated from the normals and the spine].
     #[arg(long)]
     pub radius: Option<f64>,
-    /// Refuse input files with more points than this (a guard against absurd inputs).
-    #[arg(long, value_name = "N")]
-    pub max_points: Option<usize>,
+    #[command(flatten)]
+    pub read: ReadArgs,
     /// Seed of every random choice (the spine ordering's start point).
     #[arg(long)]
     pub seed: Option<u64>,
@@ -478,9 +488,8 @@ pub struct RevolveArgs {
     /// Points used to refine the axis and pitch (a seeded sample when there are more).
     #[arg(long, value_name = "N")]
     pub refine_points: Option<usize>,
-    /// Refuse input files with more points than this (a guard against absurd inputs).
-    #[arg(long, value_name = "N")]
-    pub max_points: Option<usize>,
+    #[command(flatten)]
+    pub read: ReadArgs,
     /// Seed of every random choice.
     #[arg(long)]
     pub seed: Option<u64>,

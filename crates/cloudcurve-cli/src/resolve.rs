@@ -5,7 +5,7 @@
 //! the flags given change them. The `*_defaults` functions render those same values for the
 //! help (`[default: …]`), so the help cannot disagree with what a run uses.
 
-use crate::args::{GraphArgs, PipeArgs, PipelineArgs, ReconstructArgs, RevolveArgs};
+use crate::args::{GraphArgs, PipeArgs, PipelineArgs, ReadArgs, ReconstructArgs, RevolveArgs};
 use anyhow::{anyhow, Result};
 use cloudcurve::graph::GraphParams;
 use cloudcurve::io::ReadOptions;
@@ -146,13 +146,16 @@ pub fn mesh_segments(a: &PipeArgs) -> usize {
     a.segments.unwrap_or(DEFAULT_MESH_SEGMENTS)
 }
 
-/// The readers' limits: the library's, with `--max-points` when given.
-pub fn read_options(max_points: Option<usize>) -> ReadOptions {
-    let options = ReadOptions::default();
-    match max_points {
-        Some(n) => options.with_max_points(n),
-        None => options,
+/// The readers' options: the library's, with `--max-points` and `--class` when given.
+pub fn read_options(a: &ReadArgs) -> ReadOptions {
+    let mut options = ReadOptions::default();
+    if let Some(n) = a.max_points {
+        options = options.with_max_points(n);
     }
+    if !a.classes.is_empty() {
+        options = options.with_classes(Some(a.classes.clone()));
+    }
+    options
 }
 
 /// The library's value of every `reconstruct` flag that has one, by clap id (the field of
@@ -265,11 +268,7 @@ mod tests {
         let args = ["cloudcurve", "pipe", "in.xyz", "-o", "out.json"];
         let cli = Cli::try_parse_from(args.iter().chain(flags)).unwrap();
         match cli.command {
-            Command::Pipe(a) => (
-                pipe_params(&a),
-                mesh_segments(&a),
-                read_options(a.max_points),
-            ),
+            Command::Pipe(a) => (pipe_params(&a), mesh_segments(&a), read_options(&a.read)),
             _ => unreachable!(),
         }
     }
@@ -345,10 +344,7 @@ mod tests {
         let args = ["cloudcurve", "graph", "in.xyz", "-o", "out.json"];
         let cli = Cli::try_parse_from(args.iter().chain(flags)).unwrap();
         match cli.command {
-            Command::Graph(a) => (
-                graph_params(&a).unwrap(),
-                read_options(a.pipeline.max_points),
-            ),
+            Command::Graph(a) => (graph_params(&a).unwrap(), read_options(&a.pipeline.read)),
             _ => unreachable!(),
         }
     }
@@ -402,6 +398,19 @@ mod tests {
         assert_eq!(p, want);
         assert_eq!(segments, 7);
         assert_eq!(options, ReadOptions::default().with_max_points(99));
+    }
+
+    #[test]
+    fn class_lists_repeat_and_split_on_commas() {
+        let (_, _, options) = pipe(&["--class", "14,13", "--class=2"]);
+        assert_eq!(
+            options,
+            ReadOptions::default().with_classes(Some(vec![14, 13, 2]))
+        );
+        for bad in ["--class=256", "--class=-1", "--class=wire", "--class=14,,2"] {
+            let args = ["cloudcurve", "pipe", "in.las", "-o", "out.json", bad];
+            assert!(Cli::try_parse_from(args).is_err(), "{bad}");
+        }
     }
 
     #[test]

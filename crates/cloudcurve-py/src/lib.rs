@@ -14,6 +14,7 @@
 //! | `revolve(points, normals=None, kind=None, refine_points=6000, seed=0)` → `Revolve` | [`cloudcurve::revolve::revolve`] |
 //! | `graph(points, **params)` → `Graph` (`curves`: `GraphCurve`) | [`cloudcurve::graph::reconstruct_graph`] |
 //! | `generate(shape, n, seed, ...)` → `Synthetic` | [`cloudcurve::generate`] |
+//! | `read_points(path, classes=None, max_points=None)` → `(points, normals)` | [`cloudcurve::io::read_points_with`] |
 //! | `Curve` (evaluate, derivative, sample, project) | [`cloudcurve::bspline::BSpline`] |
 //! | `Reconstruction.to_json()`, `Pipe.to_json()`, `Graph.to_json()` | [`cloudcurve::io::result_json`], [`cloudcurve::io::pipe_json`], [`cloudcurve::io::graph_json`] |
 
@@ -22,6 +23,7 @@ pub mod curve;
 pub mod errors;
 pub mod graph;
 pub mod pipe;
+pub mod read;
 pub mod reconstruction;
 pub mod revolve;
 pub mod synthetic;
@@ -40,6 +42,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(pipe::pipe, m)?)?;
     m.add_function(wrap_pyfunction!(revolve::revolve, m)?)?;
     m.add_function(wrap_pyfunction!(synthetic::generate, m)?)?;
+    m.add_function(wrap_pyfunction!(read::read_points, m)?)?;
     m.add_class::<curve::Curve>()?;
     m.add_class::<reconstruction::PyReconstruction>()?;
     m.add_class::<pipe::PyPipe>()?;

@@ -20,7 +20,7 @@ pub fn run(a: &GraphArgs) -> Result<()> {
     } else {
         cad_header_timestamp()?
     };
-    let options = read_options(a.pipeline.max_points);
+    let options = read_options(&a.pipeline.read);
     let bars = crate::progress::Bars::new(a.quiet);
     let table = io::read_points_with_progress(&a.input, &options, &bars)?;
     let started = Instant::now();

@@ -13,7 +13,7 @@ pub fn run(a: &PipeArgs) -> Result<()> {
     // Check the mesh extension before the (long) reconstruction.
     let meshes = super::mesh_formats(&a.mesh)?;
     let cad = cad_formats(&a.cad)?;
-    let options = read_options(a.max_points);
+    let options = read_options(&a.read);
     let bars = crate::progress::Bars::new(a.quiet);
     let table = io::read_points_with_progress(&a.input, &options, &bars)?;
     if table.dimension != 3 {

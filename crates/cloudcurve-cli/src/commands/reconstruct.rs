@@ -13,7 +13,7 @@ pub fn run(a: &ReconstructArgs) -> Result<()> {
     let params = reconstruct_params(a)?;
     // Check the CAD extensions before the (long) reconstruction.
     let cad = cad_formats(&a.cad)?;
-    let options = read_options(a.pipeline.max_points);
+    let options = read_options(&a.pipeline.read);
     let bars = crate::progress::Bars::new(a.quiet);
     let table = io::read_points_with_progress(&a.input, &options, &bars)?;
     match table.dimension {

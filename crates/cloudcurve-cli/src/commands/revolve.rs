@@ -70,7 +70,7 @@ pub fn run(a: &RevolveArgs) -> Result<()> {
     let meshes = super::mesh_formats(&a.mesh)?;
     let surfaces = surface_formats(&a.cad)?;
     let profile_cad = cad_formats(&a.profile_cad)?;
-    let options = read_options(a.max_points);
+    let options = read_options(&a.read);
     let bars = crate::progress::Bars::new(a.quiet);
     let table = io::read_points_with_progress(&a.input, &options, &bars)?;
     if table.dimension != 3 {

@@ -373,6 +373,154 @@ fn unknown_extension() {
     );
 }
 
+/// A LAS 1.2 file, point format 0 (20-byte records), scale 1 mm, offset (1000, 2000, 0),
+/// written byte by byte from the specification (ASPRS LAS 1.2 §2.2, §2.6) so the test does
+/// not depend on the reader's own crate. `declared` is the point count the header states.
+fn las_bytes(points: &[([f64; 3], u8)], declared: u32) -> Vec<u8> {
+    let (scale, offset): (f64, [f64; 3]) = (0.001, [1000.0, 2000.0, 0.0]);
+    let mut b = Vec::with_capacity(227 + 20 * points.len());
+    b.extend_from_slice(b"LASF");
+    b.extend_from_slice(&[0; 4]); // file source id, global encoding
+    b.extend_from_slice(&[0; 16]); // GUID
+    b.extend_from_slice(&[1, 2]); // version 1.2
+    b.extend_from_slice(&[0; 64]); // system identifier, generating software
+    b.extend_from_slice(&[0; 4]); // creation day and year
+    b.extend_from_slice(&227u16.to_le_bytes()); // header size
+    b.extend_from_slice(&227u32.to_le_bytes()); // offset to point data
+    b.extend_from_slice(&0u32.to_le_bytes()); // variable-length records
+    b.push(0); // point data format 0
+    b.extend_from_slice(&20u16.to_le_bytes()); // record length
+    b.extend_from_slice(&declared.to_le_bytes());
+    b.extend_from_slice(&declared.to_le_bytes()); // points by return: all first returns
+    b.extend_from_slice(&[0; 16]);
+    for _ in 0..3 {
+        b.extend_from_slice(&scale.to_le_bytes());
+    }
+    for o in offset {
+        b.extend_from_slice(&f64::to_le_bytes(o));
+    }
+    for axis in 0..3 {
+        let values = points.iter().map(|(p, _)| p[axis]);
+        let max = values.clone().fold(f64::NEG_INFINITY, f64::max);
+        let min = values.fold(f64::INFINITY, f64::min);
+        b.extend_from_slice(&max.to_le_bytes());
+        b.extend_from_slice(&min.to_le_bytes());
+    }
+    assert_eq!(b.len(), 227);
+    for (p, class) in points {
+        for axis in 0..3 {
+            let n = ((p[axis] - offset[axis]) / scale).round() as i32;
+            b.extend_from_slice(&n.to_le_bytes());
+        }
+        b.extend_from_slice(&0u16.to_le_bytes()); // intensity
+        b.push(0b0000_1001); // return 1 of 1
+        b.push(*class);
+        b.extend_from_slice(&[0, 0, 0, 0]); // scan angle, user data, point source id
+    }
+    b
+}
+
+/// A helix of wire points (class 14) among scattered ground points (class 2).
+fn wire_over_ground() -> Vec<([f64; 3], u8)> {
+    let mut points = Vec::new();
+    let mut state = 12345u64;
+    let mut unit = move || {
+        state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    };
+    for i in 0..3000 {
+        let t = i as f64 / 3000.0 * 12.0;
+        let jitter = [unit() - 0.5, unit() - 0.5, unit() - 0.5];
+        let p = [
+            1000.0 + 10.0 * t.cos() + 0.4 * jitter[0],
+            2000.0 + 10.0 * t.sin() + 0.4 * jitter[1],
+            3.0 * t + 0.4 * jitter[2],
+        ];
+        points.push((p, 14));
+    }
+    for _ in 0..2000 {
+        let p = [990.0 + 20.0 * unit(), 1990.0 + 20.0 * unit(), -5.0 + unit()];
+        points.push((p, 2));
+    }
+    points
+}
+
+#[test]
+fn las_file_with_a_class_filter() {
+    let d = Dir::new("las");
+    let points = wire_over_ground();
+    d.write("line.las", las_bytes(&points, points.len() as u32));
+    let args = [
+        "reconstruct",
+        "line.las",
+        "--class",
+        "14",
+        "-o",
+        "out.json",
+        "-q",
+    ];
+    let o = cloudcurve(&args, d.root());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v = d.json("out.json");
+    assert_eq!(v["input_points"], 3000);
+    assert_eq!(v["dimension"], 3);
+    // The helix climbs 36 over its 12 radians: the curve spans it.
+    let z: Vec<f64> = v["samples"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| coords(p)[2])
+        .collect();
+    let (lo, hi) = z
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &z| {
+            (a.min(z), b.max(z))
+        });
+    assert!(lo < 0.5 && hi > 35.5, "{lo} {hi}");
+    std::fs::remove_file(d.path("out.json")).unwrap();
+
+    refused(
+        &d,
+        &["reconstruct", "line.las", "--class", "13,15", "-o", "out.json"],
+        &["line.las: no point of class 13, 15 among the file's 5000 points (classes present: 2 (2000), 14 (3000)"],
+    );
+}
+
+#[test]
+fn truncated_las() {
+    let points = wire_over_ground();
+    let mut b = las_bytes(&points, points.len() as u32);
+    b.truncate(227 + 20 * 1000 + 7);
+    refused_input(
+        "trunclas",
+        "cut.las",
+        b,
+        &[
+            "declares 5000 point records of 20 bytes",
+            "hold at most 1000",
+        ],
+    );
+}
+
+#[test]
+fn las_named_file_that_is_not_las() {
+    refused_input("fakelas", "fake.las", "0 0 0\n1 1 1\n", &["not a LAS file"]);
+}
+
+#[test]
+fn class_filter_on_text_input() {
+    let d = Dir::new("classtext");
+    let input = sample_cloud();
+    let input = input.to_str().unwrap();
+    refused(
+        &d,
+        &["reconstruct", input, "--class", "14", "-o", "out.json"],
+        &["applies to LAS/LAZ input only"],
+    );
+}
+
 #[test]
 fn directory_as_input() {
     let d = Dir::new("dirinput");

@@ -11,7 +11,8 @@ B-spline fit (§5) and pipe surfaces from points with normals (§6).
 >>> rec.curve.evaluate([0.0, 0.5, 1.0]).shape
 (3, 2)
 
-Functions: :func:`reconstruct`, :func:`graph`, :func:`pipe`, :func:`generate`. Results:
+Functions: :func:`reconstruct`, :func:`graph`, :func:`pipe`, :func:`revolve`, :func:`generate`,
+:func:`read_points` (text, PLY and LAS/LAZ files as the command line reads them). Results:
 :class:`Reconstruction`, :class:`Graph` (of :class:`GraphCurve`), :class:`Pipe`, :class:`Curve`,
 :class:`Synthetic`.
 
@@ -62,6 +63,7 @@ from ._native import (
     generate,
     graph,
     pipe,
+    read_points,
     reconstruct,
     revolve,
     Revolve,
@@ -94,6 +96,7 @@ __all__ = [
     "generate",
     "graph",
     "pipe",
+    "read_points",
     "reconstruct",
     "revolve",
     "Revolve",

@@ -4,7 +4,8 @@ Curve reconstruction from unorganized, thick 2D/3D point clouds after In-Kwon Le
 reconstruction from unorganized points*, CAGD 17 (2000) 161–177, and pipe surfaces (its §6).
 """
 
-from typing import Any, Literal, Optional, Tuple, Union, final
+import os
+from typing import Any, Literal, Optional, Sequence, Tuple, Union, final
 
 import numpy as np
 import numpy.typing as npt
@@ -36,6 +37,7 @@ __all__ = [
     "generate",
     "graph",
     "pipe",
+    "read_points",
     "reconstruct",
     "revolve",
     "Revolve",
@@ -705,6 +707,14 @@ def revolve(
     seed: int = 0,
 ) -> Revolve:
     """Reconstructs a surface of revolution or a helical surface (Lee 2000, Fig. 1)."""
+
+def read_points(
+    path: Union[str, os.PathLike[str]],
+    *,
+    classes: Optional[Sequence[int]] = None,
+    max_points: Optional[int] = None,
+) -> tuple[npt.NDArray[np.float64], Optional[npt.NDArray[np.float64]]]:
+    """Reads a point file (text, PLY, LAS/LAZ) as the command line does: ``(points, normals)``."""
 
 def generate(
     shape: str,

@@ -245,6 +245,66 @@ pub enum ReadErrorKind {
     /// Data after the last element the PLY header declares.
     #[error("data after the last element: the PLY header counts disagree with the body")]
     TrailingData,
+    /// A `.las`/`.laz` file that does not start with `LASF`.
+    #[error("not a LAS file: it does not start with \"LASF\"")]
+    NotLas,
+    /// A LAS header or LAZ stream the decoder cannot read.
+    #[error("invalid LAS/LAZ file: {message}")]
+    Las {
+        /// What is wrong.
+        message: String,
+    },
+    /// The LAS header declares more point records than the file holds.
+    #[error(
+        "the LAS header declares {count} point records of {record_length} bytes, but the \
+         {available} bytes from the first record to the end of the file hold at most {max}"
+    )]
+    LasCountExceedsFile {
+        /// Records declared.
+        count: u64,
+        /// Bytes a record.
+        record_length: u64,
+        /// Bytes from the first record to the end of the file.
+        available: u64,
+        /// Records that fit.
+        max: u64,
+    },
+    /// The point records end before the count the header declares.
+    #[error(
+        "the LAS point records end after {found} of the {expected} points the header declares"
+    )]
+    LasTruncated {
+        /// Points declared.
+        expected: u64,
+        /// Points decoded.
+        found: u64,
+    },
+    /// A coordinate that is NaN or infinite after the scale and offset.
+    #[error("LAS point {point}: non-finite {axis} coordinate {value}")]
+    LasNonFinite {
+        /// 0-based point.
+        point: u64,
+        /// `x`, `y` or `z`.
+        axis: &'static str,
+        /// The value.
+        value: f64,
+    },
+    /// No point of the classes asked for.
+    #[error(
+        "no point of class {wanted} among the file's {total} points (classes present: {present}; \
+         choose with --class)"
+    )]
+    NoPointOfClass {
+        /// The classes asked for, comma separated.
+        wanted: String,
+        /// The classes the file has, each with its count.
+        present: String,
+        /// Points in the file.
+        total: u64,
+    },
+    /// A class filter for a format without classes.
+    #[error("a class filter (--class, ReadOptions::classes) applies to LAS/LAZ input only")]
+    ClassesWithoutLas,
 }
 
 /// `token`, cut to about 40 characters (on a character boundary) for an error message.

@@ -7,7 +7,11 @@
 //! - PLY: ASCII, binary little endian and binary big endian, element `vertex` with `x y`,
 //!   optional `z`, optional `nx ny nz` (see the `ply` module source for why this is not
 //!   read through `ply-rs-bw`);
-//! - `-`: standard input, PLY when it starts with the `ply` magic line, text otherwise.
+//! - LAS/LAZ: `.las`, `.laz` — ASPRS LAS 1.0–1.4, LASzip compressed or not, the file's
+//!   scale and offset applied, optionally only some classes ([`ReadOptions::classes`]; see
+//!   the `las` module source for the checks made before decoding);
+//! - `-`: standard input, PLY when it starts with the `ply` magic line, LAS/LAZ when it
+//!   starts with `LASF`, text otherwise.
 //!
 //! Every failure is a [`ReadError`] that prints as one line naming the file and, where there
 //! is one, the line: `cloud.xyz:12: column 3: "1.2.3" is not a number`. No input bytes make
@@ -68,6 +72,7 @@ mod error;
 pub mod graph_json;
 mod iges;
 mod json_parts;
+mod las;
 mod lines;
 mod mesh;
 pub mod pipe_json;
@@ -112,13 +117,15 @@ pub const DEFAULT_MAX_POINTS: usize = 50_000_000;
 pub const MAX_LINE_BYTES: usize = 1 << 20;
 
 /// Extensions the readers know (lower case, without the dot) and their format.
-pub(crate) const KNOWN_EXTENSIONS: [(&str, Format); 6] = [
+pub(crate) const KNOWN_EXTENSIONS: [(&str, Format); 8] = [
     ("xyz", Format::Text),
     ("txt", Format::Text),
     ("csv", Format::Text),
     ("asc", Format::Text),
     ("pts", Format::Text),
     ("ply", Format::Ply),
+    ("las", Format::Las),
+    ("laz", Format::Las),
 ];
 
 /// The name errors use for standard input.
@@ -131,6 +138,8 @@ pub enum Format {
     Text,
     /// The Stanford polygon format `.ply`, ASCII or binary.
     Ply,
+    /// The ASPRS lidar format `.las`, or `.laz` (LASzip compressed).
+    Las,
 }
 
 /// The format of `path`, from its extension (case-insensitive).
@@ -161,12 +170,14 @@ pub fn format_for_path(path: &Path) -> Result<Format, ReadError> {
 }
 
 /// The format of a stream from its first bytes: [`Format::Ply`] when they are the `ply`
-/// magic line (`ply\n` or `ply\r\n`), [`Format::Text`] otherwise.
+/// magic line (`ply\n` or `ply\r\n`), [`Format::Las`] when they are `LASF`,
+/// [`Format::Text`] otherwise.
 ///
 /// Four bytes are enough to decide.
 pub fn sniff_format(prefix: &[u8]) -> Format {
     match prefix {
         [b'p', b'l', b'y', b'\n' | b'\r', ..] | [b'p', b'l', b'y'] => Format::Ply,
+        [b'L', b'A', b'S', b'F', ..] => Format::Las,
         _ => Format::Text,
     }
 }
@@ -186,6 +197,10 @@ pub struct ReadOptions {
     /// Longest line (text rows, PLY header and ASCII rows) in bytes. Default
     /// [`MAX_LINE_BYTES`].
     pub max_line_bytes: usize,
+    /// LAS/LAZ input: keep only the points of these ASPRS classes (e.g. `[14]`, wire
+    /// conductors); `None` (the default) keeps every point. Other formats have no classes:
+    /// setting this for them is [`ReadErrorKind::ClassesWithoutLas`].
+    pub classes: Option<Vec<u8>>,
 }
 
 impl Default for ReadOptions {
@@ -193,6 +208,7 @@ impl Default for ReadOptions {
         ReadOptions {
             max_points: DEFAULT_MAX_POINTS,
             max_line_bytes: MAX_LINE_BYTES,
+            classes: None,
         }
     }
 }
@@ -207,6 +223,12 @@ impl ReadOptions {
     /// Sets [`max_line_bytes`](Self::max_line_bytes).
     pub fn with_max_line_bytes(mut self, max_line_bytes: usize) -> Self {
         self.max_line_bytes = max_line_bytes;
+        self
+    }
+
+    /// Sets [`classes`](Self::classes).
+    pub fn with_classes(mut self, classes: Option<Vec<u8>>) -> Self {
+        self.classes = classes;
         self
     }
 }
@@ -340,6 +362,12 @@ pub fn read_points_with_progress(
     }
     let size = metadata.filter(|m| m.is_file()).map(|m| m.len());
     progress.start_bytes("reading", size.unwrap_or(0));
+    if let (Format::Las, Some(size)) = (format, size) {
+        check_classes(format, &name, options)?;
+        let table = las::read_las(file, size, &name, options, progress);
+        progress.finish();
+        return table;
+    }
     let reader = BufReader::with_capacity(
         1 << 16,
         Counting {
@@ -478,9 +506,37 @@ fn read_any<R: BufRead>(
     options: &ReadOptions,
     size: Option<u64>,
 ) -> Result<PointTable, ReadError> {
+    check_classes(format, source_name, options)?;
     match format {
         Format::Text => xyz::read_text(reader, source_name, options),
         Format::Ply => ply::read_ply(reader, source_name, options, size),
+        Format::Las => {
+            // The LAS decoder seeks (LAZ keeps its chunk table at the end): a stream is read
+            // into memory first.
+            let mut bytes = Vec::new();
+            let mut reader = reader;
+            reader
+                .read_to_end(&mut bytes)
+                .map_err(|e| ReadError::new(source_name, ReadErrorKind::Io(e)))?;
+            let size = bytes.len() as u64;
+            let progress = crate::progress::NoProgress;
+            las::read_las(Cursor::new(bytes), size, source_name, options, &progress)
+        }
+    }
+}
+
+/// [`ReadOptions::classes`] is for LAS/LAZ input only.
+fn check_classes(
+    format: Format,
+    source_name: &str,
+    options: &ReadOptions,
+) -> Result<(), ReadError> {
+    match (&options.classes, format) {
+        (Some(_), Format::Text | Format::Ply) => Err(ReadError::new(
+            source_name,
+            ReadErrorKind::ClassesWithoutLas,
+        )),
+        _ => Ok(()),
     }
 }
 
@@ -544,7 +600,7 @@ mod tests {
         assert_eq!(
             e.to_string(),
             "scan.obj: unknown file extension \".obj\": expected one of .xyz, .txt, .csv, \
-             .asc, .pts, .ply (or - for standard input)"
+             .asc, .pts, .ply, .las, .laz (or - for standard input)"
         );
         let e = format_for_path(Path::new("scan")).unwrap_err();
         assert!(matches!(e.kind, ReadErrorKind::NoExtension));
