@@ -22,17 +22,17 @@ pub fn run(a: &GraphArgs) -> Result<()> {
     };
     let options = read_options(&a.pipeline.read);
     let bars = crate::progress::Bars::new(a.quiet);
-    let table = io::read_points_with_progress(&a.input, &options, &bars)?;
+    let mut table = io::read_points_with_progress(&a.input, &options, &bars)?;
     let started = Instant::now();
     match table.dimension {
         2 => {
-            let pts = table.points::<2>();
+            let pts = table.take_points::<2>();
             let graph = reconstruct_graph_with(&pts, &params, &bars)
                 .map_err(|e| about_input(e, &table.source_name))?;
             finish(a, &params, &cad, timestamp, &pts, &graph, started)
         }
         3 => {
-            let pts = table.points::<3>();
+            let pts = table.take_points::<3>();
             let graph = reconstruct_graph_with(&pts, &params, &bars)
                 .map_err(|e| about_input(e, &table.source_name))?;
             finish(a, &params, &cad, timestamp, &pts, &graph, started)

@@ -15,7 +15,7 @@ pub fn run(a: &PipeArgs) -> Result<()> {
     let cad = cad_formats(&a.cad)?;
     let options = read_options(&a.read);
     let bars = crate::progress::Bars::new(a.quiet);
-    let table = io::read_points_with_progress(&a.input, &options, &bars)?;
+    let mut table = io::read_points_with_progress(&a.input, &options, &bars)?;
     if table.dimension != 3 {
         bail!(
             "{}: a pipe surface needs 3D points (x y z, with nx ny nz normals), got {} columns of coordinates",
@@ -23,7 +23,7 @@ pub fn run(a: &PipeArgs) -> Result<()> {
             table.dimension
         );
     }
-    let points = table.points::<3>();
+    let points = table.take_points::<3>();
     let params = pipe_params(a);
     let pipe = reconstruct_pipe_with(&points, table.normals.as_deref(), &params, &bars)
         .map_err(|e| about_input(e, &table.source_name))?;

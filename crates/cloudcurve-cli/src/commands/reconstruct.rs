@@ -15,16 +15,16 @@ pub fn run(a: &ReconstructArgs) -> Result<()> {
     let cad = cad_formats(&a.cad)?;
     let options = read_options(&a.pipeline.read);
     let bars = crate::progress::Bars::new(a.quiet);
-    let table = io::read_points_with_progress(&a.input, &options, &bars)?;
+    let mut table = io::read_points_with_progress(&a.input, &options, &bars)?;
     match table.dimension {
         2 => {
-            let pts = table.points::<2>();
+            let pts = table.take_points::<2>();
             let rec = reconstruct_with(&pts, &params, &bars)
                 .map_err(|e| about_input(e, &table.source_name))?;
             finish(a, &cad, &pts, rec)
         }
         3 => {
-            let pts = table.points::<3>();
+            let pts = table.take_points::<3>();
             let rec = reconstruct_with(&pts, &params, &bars)
                 .map_err(|e| about_input(e, &table.source_name))?;
             finish(a, &cad, &pts, rec)

@@ -72,7 +72,7 @@ pub fn run(a: &RevolveArgs) -> Result<()> {
     let profile_cad = cad_formats(&a.profile_cad)?;
     let options = read_options(&a.read);
     let bars = crate::progress::Bars::new(a.quiet);
-    let table = io::read_points_with_progress(&a.input, &options, &bars)?;
+    let mut table = io::read_points_with_progress(&a.input, &options, &bars)?;
     if table.dimension != 3 {
         bail!(
             "{}: a surface needs 3D points (x y z, with nx ny nz normals), got {} columns of coordinates",
@@ -80,7 +80,7 @@ pub fn run(a: &RevolveArgs) -> Result<()> {
             table.dimension
         );
     }
-    let points = table.points::<3>();
+    let points = table.take_points::<3>();
     let params = revolve_params(a);
     let r = revolve_with(&points, table.normals.as_deref(), &params, &bars)
         .map_err(|e| about_input(e, &table.source_name))?;

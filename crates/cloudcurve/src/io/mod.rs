@@ -274,6 +274,18 @@ impl PointTable {
         );
         points_from_flat(&self.coords)
     }
+
+    /// The points as `D`-dimensional arrays, moved out: [`coords`](Self::coords) is left
+    /// empty and its memory freed, so a caller that keeps the table (for its name and
+    /// normals) does not hold the cloud twice.
+    ///
+    /// # Panics
+    /// As [`points`](Self::points).
+    pub fn take_points<const D: usize>(&mut self) -> Vec<Point<D>> {
+        let points = self.points::<D>();
+        self.coords = Vec::new();
+        points
+    }
 }
 
 /// Reads a point file with the default [`ReadOptions`]; `-` reads standard input.
@@ -643,6 +655,14 @@ mod tests {
         let t = read_points_from(Cursor::new("0 0\n1 1\n"), Format::Text, "mem").unwrap();
         assert_eq!(t.len(), 2);
         assert!(!t.is_empty());
+    }
+
+    #[test]
+    fn take_points_moves_the_coordinates_out() {
+        let mut t = read_points_from(Cursor::new("0 1\n2 3\n"), Format::Text, "mem").unwrap();
+        assert_eq!(t.take_points::<2>(), [[0.0, 1.0], [2.0, 3.0]]);
+        assert!(t.coords.is_empty() && t.coords.capacity() == 0);
+        assert_eq!(t.source_name, "mem");
     }
 
     #[test]

@@ -470,9 +470,8 @@ pub fn thin_with<const D: usize>(
     for pass in 1..=params.max_passes {
         let steps = pass_steps(&setup, &state, params, &pool, pass, progress)?;
         progress.finish();
-        let errors: Vec<Real> = steps
-            .iter()
-            .map(|s| s.0.map(|st| st.error).unwrap_or(0.0))
+        let errors: Vec<Real> = (0..steps.len())
+            .map(|i| steps.get(i).0.map_or(0.0, |(_, st)| st.error))
             .collect();
         let median_error = median_or(&errors, 0.0);
         if pass == 1 {
@@ -587,6 +586,33 @@ struct PassState<const D: usize> {
 /// the radius search's outcome, and the neighbourhood size.
 type PointStep<const D: usize> = (Option<Step<D>>, RadiusOutcome, usize);
 
+/// One pass's outcome for every point: the full [`PointStep`] of each working point and, when
+/// a subset works, for every point only its working point and where it moves (the rest of its
+/// step is its working point's). 20–28 bytes a point instead of the 170–260 of a full step.
+struct PassSteps<const D: usize> {
+    work: Vec<PointStep<D>>,
+    /// `(working point, moved position)` of every point; `None` when every point works.
+    mapped: Option<Vec<(u32, Point<D>)>>,
+}
+
+impl<const D: usize> PassSteps<D> {
+    /// Number of points.
+    fn len(&self) -> usize {
+        self.mapped.as_ref().map_or(self.work.len(), Vec::len)
+    }
+
+    /// Point `i`'s step (with its own moved position), radius outcome and neighbourhood size.
+    fn get(&self, i: usize) -> (Option<(Point<D>, &Step<D>)>, &RadiusOutcome, usize) {
+        let (k, moved) = match &self.mapped {
+            None => (i, None),
+            Some(m) => (m[i].0 as usize, Some(m[i].1)),
+        };
+        let (step, out, count) = &self.work[k];
+        let step = step.as_ref().map(|st| (moved.unwrap_or(st.moved), st));
+        (step, out, *count)
+    }
+}
+
 /// One pass's MLS steps for every point, all from the positions of the previous pass
 /// (Jacobi): the working points by Algorithm 2 over neighbourhoods collected by Algorithm 1
 /// on one EMST (or kd-tree) of the working points; every other point projected onto the local
@@ -599,7 +625,7 @@ fn pass_steps<const D: usize>(
     pool: &ScratchPool,
     pass: usize,
     progress: &dyn crate::progress::Progress,
-) -> Result<Vec<PointStep<D>>> {
+) -> Result<PassSteps<D>> {
     use crate::progress::PROGRESS_CHUNK;
     progress.start(&format!("EMST, pass {pass}/{}", params.max_passes), 1);
     let work = &setup.work;
@@ -653,9 +679,8 @@ fn pass_steps<const D: usize>(
         .collect();
     // Every other point moves onto the local curve of its nearest working point: its
     // neighbourhood would be that point's, shifted by less than the working spacing.
-    Ok(match &seeds {
-        None => work_steps,
-        Some(index) => (0..n)
+    let mapped = seeds.map(|index| {
+        (0..n)
             .into_par_iter()
             .map(|i| {
                 if i % PROGRESS_CHUNK == PROGRESS_CHUNK - 1 {
@@ -665,14 +690,17 @@ fn pass_steps<const D: usize>(
                     u32::MAX => index.nearest_one(&cur[i]).map_or(0, |x| x.0),
                     k => k as usize,
                 };
-                let (step, out, count) = work_steps[k];
-                let step = step.map(|mut st| {
-                    st.moved = st.model.project(&cur[i]);
-                    st
-                });
-                (step, out, count)
+                let moved = match &work_steps[k].0 {
+                    Some(st) => st.model.project(&cur[i]),
+                    None => cur[i],
+                };
+                (k as u32, moved)
             })
-            .collect(),
+            .collect()
+    });
+    Ok(PassSteps {
+        work: work_steps,
+        mapped,
     })
 }
 
@@ -682,35 +710,43 @@ impl<const D: usize> PassState<D> {
     fn apply(
         &mut self,
         pass: usize,
-        steps: &[PointStep<D>],
+        steps: &PassSteps<D>,
         errors: &[Real],
         median_error: Real,
         tol: Real,
     ) -> PassReport {
         let mut moved = 0;
         let mut capped = 0;
-        let mut next = self.current.clone();
-        for (i, (step, out, _)) in steps.iter().enumerate() {
+        // In place: every step was computed from the previous positions (Jacobi) and holds
+        // its moved position.
+        for i in 0..steps.len() {
+            let (step, out, _) = steps.get(i);
             capped += out.capped as usize;
             self.radii[i] = out.h;
-            if let Some(st) = step {
+            if let Some((to, st)) = step {
                 self.tangents[i] = st.tangent;
                 if st.error > tol {
-                    next[i] = st.moved;
+                    self.current[i] = to;
                     moved += 1;
                 }
             }
         }
-        self.current = next;
         PassReport {
             pass,
             moved,
             median_error,
             max_error: errors.iter().copied().fold(0.0, Real::max),
-            median_radius: median_or(&steps.iter().map(|s| s.1.h).collect::<Vec<_>>(), 0.0),
+            median_radius: median_or(
+                &(0..steps.len())
+                    .map(|i| steps.get(i).1.h)
+                    .collect::<Vec<_>>(),
+                0.0,
+            ),
             capped,
             median_neighbours: median_or(
-                &steps.iter().map(|s| s.2 as Real).collect::<Vec<_>>(),
+                &(0..steps.len())
+                    .map(|i| steps.get(i).2 as Real)
+                    .collect::<Vec<_>>(),
                 0.0,
             ) as usize,
         }
