@@ -128,8 +128,8 @@ pub enum Command {
 /// Flags of `cloudcurve reconstruct`.
 #[derive(Debug, Args)]
 pub struct ReconstructArgs {
-    /// Input cloud: .xyz/.txt/.csv/.asc/.pts (2, 3 or 6 columns) or .ply; `-` reads standard
-    /// input.
+    /// Input cloud: .xyz/.txt/.csv/.asc/.pts (2, 3 or 6 columns), .ply, or .las/.laz (LAS
+    /// 1.0-1.4, LASzip; see --class); `-` reads standard input.
     pub input: PathBuf,
     /// Output JSON (`cloudcurve-result`), written atomically.
     #[arg(short, long)]
@@ -301,8 +301,8 @@ pub struct PipelineArgs {
 /// Flags of `cloudcurve graph`.
 #[derive(Debug, Args)]
 pub struct GraphArgs {
-    /// Input cloud: .xyz/.txt/.csv/.asc/.pts (2, 3 or 6 columns) or .ply; `-` reads standard
-    /// input.
+    /// Input cloud: .xyz/.txt/.csv/.asc/.pts (2, 3 or 6 columns), .ply, or .las/.laz (LAS
+    /// 1.0-1.4, LASzip; see --class); `-` reads standard input.
     pub input: PathBuf,
     /// Output JSON (`cloudcurve-graph`), written atomically.
     #[arg(short, long)]
@@ -416,7 +416,7 @@ pub struct GenerateArgs {
 #[derive(Debug, Args)]
 pub struct PipeArgs {
     /// Input: .xyz/.txt/.csv/.asc/.pts with 6 columns x y z nx ny nz or 3 (normals estimated),
-    /// or .ply; `-` reads standard input.
+    /// .ply, or .las/.laz (no normals: estimated); `-` reads standard input.
     pub input: PathBuf,
     /// Output JSON (`cloudcurve-result` with `radius`, `spine`, `surface_error`), atomically.
     #[arg(short, long)]
@@ -460,7 +460,7 @@ pub struct PipeArgs {
 #[derive(Debug, Args)]
 pub struct RevolveArgs {
     /// Input: .xyz/.txt/.csv/.asc/.pts with 6 columns x y z nx ny nz or 3 (normals estimated),
-    /// or .ply; `-` reads standard input.
+    /// .ply, or .las/.laz (no normals: estimated); `-` reads standard input.
     pub input: PathBuf,
     /// Output JSON (`cloudcurve-revolve`), written atomically.
     #[arg(short, long)]

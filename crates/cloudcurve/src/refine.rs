@@ -163,13 +163,17 @@ pub fn refine_stations<const D: usize>(
     for b in 0..bins {
         starts[b + 1] += starts[b];
     }
-    let mut order = vec![0u32; points.len()];
+    // Each point with its foot, laid out bin after bin: a window reads its bins as
+    // contiguous memory (indices into the points would make every visit a cache miss at
+    // 10⁷ points, most of this stage's time).
+    let mut binned: Vec<(Real, Point<D>)> = vec![(0.0, [0.0; D]); points.len()];
     let mut fill = starts.clone();
-    for (i, &s) in feet.iter().enumerate() {
+    for (p, &s) in points.iter().zip(&feet) {
         let b = bin_of(s);
-        order[fill[b]] = i as u32;
+        binned[fill[b]] = (s, *p);
         fill[b] += 1;
     }
+    drop(feet);
     let reach = (window / spacing).ceil() as isize;
     // `trim`: the first fit's coefficients per normal axis and the largest squared residual
     // kept (a second pass leaves out the points further from the first fit).
@@ -195,15 +199,15 @@ pub fn refine_stations<const D: usize>(
                 continue;
             }
             let b = b as usize;
-            for &i in &order[starts[b]..starts[b + 1]] {
-                let mut ds = feet[i as usize] - s0;
+            for (foot, p) in &binned[starts[b]..starts[b + 1]] {
+                let mut ds = foot - s0;
                 if closed {
                     ds -= length * (ds / length).round();
                 }
                 if ds.abs() >= window {
                     continue;
                 }
-                let d = sub(&points[i as usize], &c);
+                let d = sub(p, &c);
                 let x = dot(&d, &t);
                 let z = 1.0 - (x / window).powi(2);
                 if z <= 0.0 {
