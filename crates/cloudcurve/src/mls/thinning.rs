@@ -276,11 +276,47 @@ fn ball_searches<const D: usize>(
     };
     chosen
         .par_iter()
-        .map(|&i| {
-            let sorted = index.nearest(&points[i], search.max_neighbours.min(n));
-            ball_radius_from_sorted(points, &points[i], &sorted, &search, d10)
+        .map_init(Vec::new, |list, &i| {
+            ball_radius_within(points, index, &points[i], &search, d10, list)
         })
         .collect()
+}
+
+/// [`ball_radius_from_sorted`] over the `search.max_neighbours` nearest points of `star`,
+/// gathered by radius queries that double from `4 · d10` until they hold the neighbourhood
+/// the search stops at (or `max_neighbours` points, or every point within `h_max`). The
+/// same neighbourhoods as one sorted query for all `max_neighbours` nearest (whose heap of
+/// thousands of entries was most of the pilot's time), in the few dozen to hundreds of
+/// points a search usually needs. `list` is scratch.
+fn ball_radius_within<const D: usize>(
+    points: &[Point<D>],
+    index: &NeighbourIndex<D>,
+    star: &Point<D>,
+    search: &RadiusSearch,
+    d10: Real,
+    list: &mut Vec<(usize, Real)>,
+) -> RadiusOutcome {
+    // (A zero spacing, all of a neighbourhood coincident, starts at `h_max`: doubling 0
+    // would never grow.)
+    let mut r = if d10 > 0.0 {
+        (4.0 * d10).min(search.h_max)
+    } else {
+        search.h_max
+    };
+    loop {
+        list.clear();
+        index.for_each_within(star, r, |j, d2| list.push((j, d2)));
+        list.sort_unstable_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)));
+        list.truncate(search.max_neighbours);
+        let out = ball_radius_from_sorted(points, star, list, search, d10);
+        // Complete: the radius only grows, so every neighbourhood the search formed lies
+        // within `out.h ≤ r`; or the list is the `max_neighbours` nearest; or it holds every
+        // point the search could ever take.
+        if out.h <= r || list.len() >= search.max_neighbours || r >= search.h_max {
+            return out;
+        }
+        r = (2.0 * r).min(search.h_max);
+    }
 }
 
 /// Share of about 1,000 points (of the working subset) whose *ball* neighbourhood
