@@ -3,8 +3,8 @@
 //! allocate more than the file can back (run under `-rss_limit_mb`).
 #![no_main]
 
-use cloudcurve::io::{read_points_from_with, read_points_with, Format, ReadOptions};
-use cloudcurve_fuzz::{assert_same_read, check_read};
+use cloudcurve::io::{read_points_from_with, Format, ReadOptions};
+use cloudcurve_fuzz::{assert_same_read, check_read, read_via_file};
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {
@@ -27,17 +27,9 @@ fuzz_target!(|data: &[u8]| {
     if let Ok(t) = &limited {
         assert!(t.len() <= 5);
     }
-    thread_local! {
-        static PATH: std::path::PathBuf = std::env::temp_dir()
-            .join(format!("cloudcurve-fuzz-{}.laz", std::process::id()));
+    let from_file = read_via_file(data, "laz", "f.las", &default);
+    check_read(&from_file);
+    if let (Ok(_), Ok(named)) = (&whole, from_file) {
+        assert_same_read(&whole, &Ok(named));
     }
-    PATH.with(|path| {
-        std::fs::write(path, data).unwrap();
-        let from_file = read_points_with(path, &default);
-        check_read(&from_file);
-        if let (Ok(_), Ok(mut named)) = (&whole, from_file) {
-            named.source_name = "f.las".into();
-            assert_same_read(&whole, &Ok(named));
-        }
-    });
 });

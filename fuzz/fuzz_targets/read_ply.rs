@@ -3,8 +3,8 @@
 //! counts are checked against it).
 #![no_main]
 
-use cloudcurve::io::{read_points_from_with, read_points_with, Format, ReadOptions};
-use cloudcurve_fuzz::{assert_same_read, check_read, Chunked};
+use cloudcurve::io::{read_points_from_with, Format, ReadOptions};
+use cloudcurve_fuzz::{assert_same_read, check_read, read_via_file, Chunked};
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {
@@ -24,22 +24,12 @@ fuzz_target!(|data: &[u8]| {
         assert_same_read(&whole, &limited);
     }
     // From a file the reader knows the size; an accepted file reads the same either way.
-    thread_local! {
-        static PATH: std::path::PathBuf = std::env::temp_dir()
-            .join(format!("cloudcurve-fuzz-{}.ply", std::process::id()));
+    let from_file = read_via_file(data, "ply", "f.ply", &default);
+    check_read(&from_file);
+    match (&whole, from_file) {
+        (Ok(_), Ok(named)) => assert_same_read(&whole, &Ok(named)),
+        // Knowing the size may refuse earlier, never accept what the stream refuses.
+        (Err(_), Ok(t)) => panic!("the file is accepted, the stream refused: {t:?}"),
+        _ => {}
     }
-    PATH.with(|path| {
-        std::fs::write(path, data).unwrap();
-        let from_file = read_points_with(path, &default);
-        check_read(&from_file);
-        match (&whole, from_file) {
-            (Ok(_), Ok(mut named)) => {
-                named.source_name = "f.ply".into();
-                assert_same_read(&whole, &Ok(named));
-            }
-            // Knowing the size may refuse earlier, never accept what the stream refuses.
-            (Err(_), Ok(t)) => panic!("the file is accepted, the stream refused: {t:?}"),
-            _ => {}
-        }
-    });
 });

@@ -9,13 +9,34 @@
 use std::io::{self, BufRead, Read};
 
 use arbitrary::Arbitrary;
-use cloudcurve::io::{PointTable, ReadError};
+use cloudcurve::io::{read_points_with, PointTable, ReadError, ReadOptions};
 use cloudcurve::mls::{Neighbourhood, ThinParams, Weight};
 use cloudcurve::reconstruct::{ReconstructParams, Reconstruction};
 use cloudcurve::{Error, Point, Real};
 
 /// Most points a fuzzed cloud has.
 pub const MAX_POINTS: usize = 200;
+
+/// `data` written to a per-process temporary file `cloudcurve-fuzz-PID.EXTENSION` and read
+/// back from it, as a user's file is read (the reader then knows the size), the table renamed
+/// `name` so it compares with a read from memory.
+pub fn read_via_file(
+    data: &[u8],
+    extension: &str,
+    name: &str,
+    options: &ReadOptions,
+) -> Result<PointTable, ReadError> {
+    let path = std::env::temp_dir().join(format!(
+        "cloudcurve-fuzz-{}.{extension}",
+        std::process::id()
+    ));
+    std::fs::write(&path, data).unwrap();
+    let mut read = read_points_with(&path, options);
+    if let Ok(t) = &mut read {
+        t.source_name = name.into();
+    }
+    read
+}
 
 /// Asserts what every table a reader returns must satisfy.
 pub fn check_table(table: &PointTable) {

@@ -33,7 +33,7 @@ use crate::point::Real;
 use crate::progress::Progress;
 
 /// Records decoded per block, at most (fewer for records over [`BLOCK_BYTES`]` / 2¹⁶` bytes).
-pub(crate) const BLOCK_POINTS: u64 = 1 << 16;
+const BLOCK_POINTS: u64 = 1 << 16;
 
 /// Bytes of records decoded per block, at most (a record takes up to 65,535 bytes).
 const BLOCK_BYTES: u64 = 4 << 20;
@@ -46,7 +46,7 @@ const LAZ_BLOCK_POINTS: u64 = 1 << 19;
 const LAZ_BLOCK_BYTES: u64 = 32 << 20;
 
 /// The four bytes every LAS file starts with.
-pub(crate) const LAS_MAGIC: &[u8; 4] = b"LASF";
+const LAS_MAGIC: &[u8; 4] = b"LASF";
 
 /// Size of an extended variable-length record's header (LAS 1.4 §2.8).
 const EVLR_HEADER_BYTES: u64 = 60;
@@ -227,9 +227,6 @@ fn check_chunk_table<R: Read + Seek>(
     offset: u64,
     count: u64,
 ) -> Result<(), ReadErrorKind> {
-    let corrupt = |what: String| ReadErrorKind::Las {
-        message: format!("corrupt LAZ chunk table: {what}"),
-    };
     // The first 8 bytes of the compressed data point to the table; a writer that could not
     // go back to fill them in left it in the last 8 bytes of the file instead.
     if offset + 8 > size {
@@ -252,7 +249,7 @@ fn check_chunk_table<R: Read + Seek>(
     }
     let table = table as u64;
     if table.checked_add(8).is_none_or(|end| end > size) {
-        return Err(corrupt(format!(
+        return Err(corrupt_table(format!(
             "it would start at byte {table}, past the end of the file ({size} bytes)"
         )));
     }
@@ -264,7 +261,7 @@ fn check_chunk_table<R: Read + Seek>(
     let chunks = u64::from(u32::from_le_bytes(chunks));
     // Every chunk holds at least one point and takes at least one byte.
     if chunks > count.max(1) || chunks > size - offset {
-        return Err(corrupt(format!(
+        return Err(corrupt_table(format!(
             "{chunks} chunks for {count} points in {} bytes",
             size - offset
         )));
@@ -274,35 +271,32 @@ fn check_chunk_table<R: Read + Seek>(
 
 /// The decoded chunk table against the points and bytes the file has.
 fn check_chunk_entries(
-    source_table: &laz::laszip::ChunkTable,
+    table: &laz::laszip::ChunkTable,
     size: u64,
     count: u64,
 ) -> Result<(), ReadErrorKind> {
-    let corrupt = |what: String| ReadErrorKind::Las {
-        message: format!("corrupt LAZ chunk table: {what}"),
-    };
     let mut bytes = 0u64;
     let mut points = 0u64;
-    for entry in source_table.as_ref() {
+    for entry in table.as_ref() {
         bytes = bytes.saturating_add(entry.byte_count);
         points = points.saturating_add(entry.point_count);
         // A chunk decodes into a buffer of its points: no more than the file's points
         // (or the default LASzip chunk, for a file smaller than one).
         if entry.point_count > count.max(50_000) {
-            return Err(corrupt(format!(
+            return Err(corrupt_table(format!(
                 "a chunk of {} points in a file of {count}",
                 entry.point_count
             )));
         }
     }
     if bytes > size {
-        return Err(corrupt(format!(
+        return Err(corrupt_table(format!(
             "its chunks take {bytes} bytes, the file has {size}"
         )));
     }
     // The decoder sizes its last buffer from the chunks' points: they must cover the count.
-    if points < count && !source_table.as_ref().is_empty() {
-        return Err(corrupt(format!(
+    if points < count && !table.as_ref().is_empty() {
+        return Err(corrupt_table(format!(
             "its chunks hold {points} points, the header declares {count}"
         )));
     }
@@ -359,6 +353,13 @@ fn check_layer_sizes<R: Read + Seek>(
         start += entry.byte_count;
     }
     Ok(())
+}
+
+/// A LAZ chunk table that cannot describe the file.
+fn corrupt_table(what: String) -> ReadErrorKind {
+    ReadErrorKind::Las {
+        message: format!("corrupt LAZ chunk table: {what}"),
+    }
 }
 
 fn read_u64<R: Read>(source: &mut R) -> Result<u64, ReadErrorKind> {

@@ -87,24 +87,13 @@ fn meshes_are_watertight_where_the_surface_is_closed() {
         );
         assert_eq!(open == 0, watertight, "{open} boundary edges");
     };
-    let s = kinematic_surface(
-        KinematicShape::Torus,
-        &KinematicParams::default().with_points(3000),
-    )
-    .unwrap();
-    check(
-        &revolve(&s.points, Some(&s.normals), &RevolveParams::default()).unwrap(),
-        true,
-    );
-    let s = kinematic_surface(
-        KinematicShape::Vase,
-        &KinematicParams::default().with_points(3000),
-    )
-    .unwrap();
-    check(
-        &revolve(&s.points, Some(&s.normals), &RevolveParams::default()).unwrap(),
-        false,
-    );
+    for (shape, watertight) in [(KinematicShape::Torus, true), (KinematicShape::Vase, false)] {
+        let s = kinematic_surface(shape, &KinematicParams::default().with_points(3000)).unwrap();
+        check(
+            &revolve(&s.points, Some(&s.normals), &RevolveParams::default()).unwrap(),
+            watertight,
+        );
+    }
     let s = kinematic_surface(
         KinematicShape::Bottle,
         &KinematicParams::default().with_points(3000),
