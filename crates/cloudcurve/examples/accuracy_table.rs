@@ -7,6 +7,7 @@
 //! cargo run --release -p cloudcurve --example accuracy_table                  # 10⁴ and 10⁵
 //! cargo run --release -p cloudcurve --example accuracy_table -- 1000000       # other sizes
 //! SEED=3 cargo run --release -p cloudcurve --example accuracy_table            # another seed
+//! EVERY_POINT_ONLY=1 cargo run --release -p cloudcurve --example accuracy_table # skip "subset only"
 //! ```
 
 use cloudcurve::generate::{curve2, tube3, GenerateParams, Shape2, Shape3, Synthetic, Thickness};
@@ -42,10 +43,14 @@ fn run<const D: usize>(syn: &Synthetic<D>, refine: bool) -> String {
 }
 
 fn row<const D: usize>(syn: &Synthetic<D>, n: usize, thick: &str) {
+    let subset_only = if std::env::var_os("EVERY_POINT_ONLY").is_some() {
+        "– | – | –".to_string()
+    } else {
+        run(syn, false)
+    };
     println!(
-        "| {} | {n} | {thick} | {} | {} |",
+        "| {} | {n} | {thick} | {subset_only} | {} |",
         syn.name,
-        run(syn, false),
         run(syn, true)
     );
 }

@@ -126,6 +126,29 @@ impl Subset {
         }
     }
 
+    /// The local indices of those of `parents` (parent indices, ascending) that are members,
+    /// ascending: a merge of the two sorted lists, `O(len + parents.len())`.
+    pub fn locate(&self, parents: &[u32]) -> Vec<u32> {
+        let Some(m) = &self.members else {
+            return parents
+                .iter()
+                .copied()
+                .filter(|&p| (p as usize) < self.parent_len)
+                .collect();
+        };
+        let mut out = Vec::new();
+        let mut k = 0;
+        for &p in parents {
+            while k < m.len() && m[k] < p {
+                k += 1;
+            }
+            if k < m.len() && m[k] == p {
+                out.push(k as u32);
+            }
+        }
+        out
+    }
+
     /// Maps local indices (into this subset's members) to parent indices, in place.
     pub fn map_to_parent(&self, indices: &mut [u32]) {
         if let Some(m) = &self.members {
@@ -267,6 +290,37 @@ mod tests {
         let mut ix = vec![2u32, 0, 1];
         c.map_to_parent(&mut ix);
         assert_eq!(ix, vec![8, 2, 3]);
+    }
+
+    #[test]
+    fn locate_finds_the_members_among_parent_indices() {
+        let s = Subset::from_sorted(vec![1, 3, 4, 9], 10);
+        assert_eq!(s.locate(&[0, 3, 4, 5, 9]), vec![1, 2, 3]);
+        assert_eq!(s.locate(&[]), Vec::<u32>::new());
+        assert_eq!(Subset::all(4).locate(&[1, 3, 7]), vec![1, 3]);
+    }
+
+    #[test]
+    fn a_smaller_hash_sample_lies_in_a_larger_one() {
+        // The thinning's pilot relies on it: its sample of the cloud is a part of the working
+        // subset (both by the same hash), while a hash sample *of* the working subset would be
+        // all of it.
+        let pts: Vec<[f64; 2]> = (0..200_000)
+            .map(|i| [(i as f64 * 0.37).sin(), i as f64 * 1e-3])
+            .collect();
+        let work = working_subset(&pts, 10_000);
+        let small = hash_sample(&pts, 1_000).expect("n > target");
+        let located = work.locate(&small);
+        assert_eq!(located.len(), small.len());
+        assert!((800..1200).contains(&located.len()), "{}", located.len());
+        let wpts = work.gather(&pts);
+        let again = hash_sample(&wpts, 1_000).expect("n > target");
+        // (Above 10 × 10,000 points every one of them.)
+        assert_eq!(
+            again.len(),
+            wpts.len(),
+            "nested sampling by one hash keeps everything"
+        );
     }
 
     #[test]

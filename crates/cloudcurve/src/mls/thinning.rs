@@ -234,6 +234,7 @@ const PILOT_POINTS: usize = 1000;
 fn pilot_h0<const D: usize>(
     points: &[Point<D>],
     index: &NeighbourIndex<D>,
+    chosen: &[u32],
     params: &ThinParams,
     h_max: Real,
     diagonal: Real,
@@ -244,27 +245,43 @@ fn pilot_h0<const D: usize>(
         // Heavy duplication: fall back to a share of the extent.
         return (diagonal / 100.0).max(Real::MIN_POSITIVE);
     }
-    let radii: Vec<Real> = ball_searches(points, index, params, h_max, d10)
+    let radii: Vec<Real> = ball_searches(points, index, chosen, params, h_max, d10)
         .iter()
         .map(|o| o.h)
         .collect();
     (PILOT_SHARE * median_or(&radii, 0.0)).max(d10)
 }
 
-/// Algorithm 2 with plain ball neighbourhoods from `d10`, on about [`PILOT_POINTS`] of
-/// `points`.
+/// The pilot's points: about [`PILOT_POINTS`] of the cloud `points` ([`hash_sample`]), as
+/// indices into its working subset `work` (which holds them: both samples are taken by the
+/// same hash, the pilot's with the lower threshold); every working point when the cloud is
+/// small.
+///
+/// Sampling the working points themselves by their hash would choose all of them: their hashes
+/// already lie below the working subset's threshold, which is below the pilot's threshold for
+/// a cloud of `work.len()` points.
+fn pilot_points<const D: usize>(points: &[Point<D>], work: &Subset) -> Vec<u32> {
+    let chosen = match hash_sample(points, PILOT_POINTS) {
+        Some(c) => work.locate(&c),
+        None => Vec::new(),
+    };
+    if chosen.is_empty() {
+        (0..work.len() as u32).collect()
+    } else {
+        chosen
+    }
+}
+
+/// Algorithm 2 with plain ball neighbourhoods from `d10`, at the points `chosen` (indices into
+/// `points`).
 fn ball_searches<const D: usize>(
     points: &[Point<D>],
     index: &NeighbourIndex<D>,
+    chosen: &[u32],
     params: &ThinParams,
     h_max: Real,
     d10: Real,
 ) -> Vec<RadiusOutcome> {
-    let n = points.len();
-    let chosen: Vec<usize> = match hash_sample(points, PILOT_POINTS) {
-        Some(c) => c.into_iter().map(|i| i as usize).collect(),
-        None => (0..n).collect(),
-    };
     let search = RadiusSearch {
         h0: d10,
         eps_h: (0.5 * d10).max(least_eps_h(d10, h_max)),
@@ -277,7 +294,7 @@ fn ball_searches<const D: usize>(
     chosen
         .par_iter()
         .map_init(Vec::new, |list, &i| {
-            ball_radius_within(points, index, &points[i], &search, d10, list)
+            ball_radius_within(points, index, &points[i as usize], &search, d10, list)
         })
         .collect()
 }
@@ -333,7 +350,9 @@ pub fn ball_elongated_share<const D: usize>(
     params: &ThinParams,
     h_max: Real,
 ) -> Result<Real> {
-    let work = working_subset(points, params.work_points).gather(points);
+    let subset = working_subset(points, params.work_points);
+    let chosen = pilot_points(points, &subset);
+    let work = subset.gather(points);
     if work.len() < 2 {
         return Ok(0.0);
     }
@@ -342,7 +361,7 @@ pub fn ball_elongated_share<const D: usize>(
     if d10 <= 0.0 {
         return Ok(0.0);
     }
-    let outcomes = ball_searches(&work, &index, params, h_max, d10);
+    let outcomes = ball_searches(&work, &index, &chosen, params, h_max, d10);
     let elongated = outcomes.iter().filter(|o| !o.capped).count();
     Ok(elongated as Real / outcomes.len().max(1) as Real)
 }
@@ -572,7 +591,8 @@ impl Setup {
             None => {
                 let wpts: Vec<Point<D>> = work.gather(points);
                 let windex = NeighbourIndex::new(&wpts)?;
-                pilot_h0(&wpts, &windex, params, h_max, diagonal)
+                let chosen = pilot_points(points, &work);
+                pilot_h0(&wpts, &windex, &chosen, params, h_max, diagonal)
             }
         };
         let h_max = h_max.max(2.0 * h0);
