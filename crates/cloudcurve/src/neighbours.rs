@@ -107,6 +107,124 @@ pub fn median_kth_neighbour_distance<const D: usize>(
     d[mid]
 }
 
+/// Most points one query of [`median_nearest_distance`]'s sweep may look at before the sweep
+/// gives way to a kd-tree: only a cloud whose points crowd one value of the sweep axis (a
+/// slab across it) comes near it.
+const SWEEP_BUDGET: usize = 4096;
+
+/// [`median_kth_neighbour_distance`] for `k = 1` (the spacing), over the same subsample of
+/// at most `max_queries` points, without indexing the whole cloud: the points bucketed into
+/// slabs across their widest axis (a counting sort, about [`SLAB_POINTS`] a slab), each
+/// query's nearest other point found by scanning slabs outwards from its own until the gap
+/// along that axis exceeds the nearest distance so far. Exact, like the kd-tree query; the
+/// buckets cost a small share of building the tree over 10⁶ points (0.24 s), and the queries
+/// are few. When a query would look at more than [`SWEEP_BUDGET`] points (a cloud crowded in
+/// one slab across that axis) the kd-tree answers instead.
+pub fn median_nearest_distance<const D: usize>(points: &[Point<D>], max_queries: usize) -> Real {
+    use rayon::prelude::*;
+    let n = points.len();
+    if n < 2 {
+        return 0.0;
+    }
+    let Some(bbox) = crate::point::Aabb::of(points) else {
+        return 0.0;
+    };
+    let axis = crate::emst::widest_axis(&bbox.min, &bbox.max);
+    let (lo, extent) = (bbox.min[axis], bbox.max[axis] - bbox.min[axis]);
+    if extent.is_nan() || extent <= 0.0 {
+        // Every point in one place.
+        return 0.0;
+    }
+    let slabs = (n / SLAB_POINTS).clamp(1, u32::MAX as usize - 1);
+    let width = extent / slabs as Real;
+    let slab_of = |x: Real| (((x - lo) / width) as usize).min(slabs - 1);
+    // Counting sort: each point with its coordinates, slab after slab (in input order within
+    // a slab), so that a scan reads memory in order.
+    let mut starts = vec![0u32; slabs + 1];
+    for p in points {
+        starts[slab_of(p[axis]) + 1] += 1;
+    }
+    for b in 0..slabs {
+        starts[b + 1] += starts[b];
+    }
+    let mut fill = starts.clone();
+    let mut bucketed: Vec<(Point<D>, u32)> = vec![([0.0; D], 0); n];
+    for (i, p) in points.iter().enumerate() {
+        let b = slab_of(p[axis]);
+        bucketed[fill[b] as usize] = (*p, i as u32);
+        fill[b] += 1;
+    }
+    drop(fill);
+    let slab = |b: usize| &bucketed[starts[b] as usize..starts[b + 1] as usize];
+    let stride = n.div_ceil(max_queries.max(1)).max(1);
+    let nearest = |i: usize| -> Option<Real> {
+        let q = &points[i];
+        let x = q[axis];
+        let home = slab_of(x);
+        let mut best = Real::INFINITY;
+        let mut seen = 0usize;
+        let mut scan = |b: usize, best: &mut Real| -> bool {
+            let part = slab(b);
+            seen += part.len();
+            for (p, j) in part {
+                if *j as usize != i {
+                    *best = best.min(crate::point::dist2(q, p));
+                }
+            }
+            seen <= SWEEP_BUDGET
+        };
+        if !scan(home, &mut best) {
+            return None;
+        }
+        // Outwards on both sides; a slab whose near face is at least the nearest distance
+        // away (and every slab beyond it) holds nothing nearer.
+        let (mut right, mut left) = (home + 1, home);
+        loop {
+            let gap_right = (right < slabs).then_some(lo + right as Real * width - x);
+            let gap_left = (left > 0).then_some(x - (lo + left as Real * width));
+            let open = |g: Option<Real>| g.filter(|&g| g.max(0.0).powi(2) < best);
+            match (open(gap_right), open(gap_left)) {
+                (None, None) => break,
+                (Some(gr), gl) if gl.is_none_or(|gl| gr <= gl) => {
+                    if !scan(right, &mut best) {
+                        return None;
+                    }
+                    right += 1;
+                }
+                _ => {
+                    left -= 1;
+                    if !scan(left, &mut best) {
+                        return None;
+                    }
+                }
+            }
+        }
+        Some(best.sqrt())
+    };
+    let swept: Option<Vec<Real>> = (0..n)
+        .into_par_iter()
+        .step_by(stride)
+        .map(nearest)
+        .collect();
+    match swept {
+        Some(mut d) => {
+            let mid = d.len() / 2;
+            d.select_nth_unstable_by(mid, |a, b| a.total_cmp(b));
+            d[mid]
+        }
+        None => {
+            drop(bucketed);
+            match NeighbourIndex::new(points) {
+                Ok(index) => median_kth_neighbour_distance(&index, points, 1, max_queries),
+                Err(_) => 0.0,
+            }
+        }
+    }
+}
+
+/// Points per slab of [`median_nearest_distance`] on average.
+const SLAB_POINTS: usize = 4;
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -152,5 +270,51 @@ mod tests {
             let got_d: Vec<Real> = nn.iter().map(|x| x.1).collect();
             assert_eq!(got_d, all[..7].to_vec());
         }
+    }
+
+    /// The sweep's spacing against the kd-tree's (itself checked against brute force above),
+    /// on clouds with ties, duplicates, a crowded slab (the fallback) and a subsample.
+    #[test]
+    fn sweep_spacing_equals_the_kd_tree_spacing() {
+        let mut rng = Rng::new(7);
+        let grid: Vec<[Real; 2]> = (0..3000)
+            .map(|_| [rng.below(40) as Real * 0.5, rng.below(40) as Real * 0.25])
+            .collect();
+        let uniform: Vec<[Real; 2]> = (0..5000)
+            .map(|_| [rng.uniform() * 10.0, rng.uniform()])
+            .collect();
+        let mut slab: Vec<[Real; 2]> = (0..20_000)
+            .map(|_| [rng.below(2) as Real, rng.uniform() * 100.0])
+            .collect();
+        slab.push([50.0, 0.0]);
+        let pair: Vec<[Real; 2]> = vec![[0.0, 0.0], [3.0, 4.0]];
+        let same: Vec<[Real; 2]> = vec![[1.0, 1.0]; 10];
+        for (name, pts) in [
+            ("grid", &grid),
+            ("uniform", &uniform),
+            ("slab", &slab),
+            ("pair", &pair),
+            ("same", &same),
+        ] {
+            let index = NeighbourIndex::new(pts).unwrap();
+            for queries in [20_000, 700] {
+                let want = median_kth_neighbour_distance(&index, pts, 1, queries);
+                let got = median_nearest_distance(pts, queries);
+                assert_eq!(got, want, "{name}, {queries} queries");
+            }
+        }
+        let tube: Vec<[Real; 3]> = (0..4000)
+            .map(|_| {
+                let t = rng.uniform() * 20.0;
+                [t.cos(), t.sin(), 0.1 * t + 0.05 * rng.uniform()]
+            })
+            .collect();
+        let index = NeighbourIndex::new(&tube).unwrap();
+        assert_eq!(
+            median_nearest_distance(&tube, 20_000),
+            median_kth_neighbour_distance(&index, &tube, 1, 20_000)
+        );
+        assert_eq!(median_nearest_distance::<2>(&[], 10), 0.0);
+        assert_eq!(median_nearest_distance(&[[1.0, 2.0]], 10), 0.0);
     }
 }

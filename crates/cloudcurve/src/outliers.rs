@@ -247,9 +247,22 @@ pub fn reject_outliers<const D: usize>(
     params: &OutlierParams,
     work_points: usize,
 ) -> Result<OutlierRejection> {
+    reject_outliers_mapped(points, params, work_points).map(|(r, _)| r)
+}
+
+/// [`reject_outliers`], and when the test ran on a subset and kept every point of it, for
+/// every point outside the subset its nearest subset point (an index into the subset; the
+/// subset's own points hold `u32::MAX`): the subset is then the thinning's working subset of
+/// the same points (the same hash sample when `work_points ≥ 4k`), and this is the nearest
+/// working point its first pass would look up again.
+pub(crate) fn reject_outliers_mapped<const D: usize>(
+    points: &[Point<D>],
+    params: &OutlierParams,
+    work_points: usize,
+) -> Result<(OutlierRejection, Option<Vec<u32>>)> {
     params.validate()?;
     if !params.enabled || points.len() < 4 * params.k {
-        return Ok(OutlierRejection::skipped(params));
+        return Ok((OutlierRejection::skipped(params), None));
     }
     let work = crate::subset::working_subset(points, work_points.max(4 * params.k));
     let sample: Vec<Point<D>> = work.gather(points);
@@ -257,7 +270,7 @@ pub fn reject_outliers<const D: usize>(
     let d = kth_distances(&index, &sample, params.k);
     let med = crate::stats::median_or(&d, Real::NAN);
     if med.is_nan() || med <= 0.0 {
-        return Ok(OutlierRejection::skipped(params));
+        return Ok((OutlierRejection::skipped(params), None));
     }
     let threshold = params.factor * med;
     let min_component = 2 * params.k;
@@ -266,6 +279,7 @@ pub fn reject_outliers<const D: usize>(
     for (out, s) in isolated.iter_mut().zip(&sparse) {
         *out |= *s;
     }
+    let mut nearest_kept = None;
     let rejected: Vec<u32> = if work.is_all() {
         (0..points.len())
             .filter(|&i| isolated[i])
@@ -283,34 +297,51 @@ pub fn reject_outliers<const D: usize>(
             .unzip();
         let kept_index = NeighbourIndex::new(&kept)?;
         let t2 = threshold * threshold;
+        // Flag 2 = not yet judged; with each point its nearest kept subset point.
         let mut flags = vec![2u8; points.len()];
+        let mut nearest = vec![u32::MAX; points.len()];
         for (i, &out) in work.iter().zip(&isolated) {
             flags[i] = u8::from(out);
         }
-        flags.par_iter_mut().enumerate().for_each(|(i, flag)| {
-            if *flag == 2 {
-                *flag = u8::from(kept_index.nearest_one(&points[i]).is_none_or(|(q, d2)| {
-                    let near = NEAREST_FACTOR * kept_d[q];
-                    d2 > t2 || d2 > near * near
-                }));
-            }
-        });
         flags
+            .par_iter_mut()
+            .zip(nearest.par_iter_mut())
+            .enumerate()
+            .for_each(|(i, (flag, near_q))| {
+                if *flag == 2 {
+                    *flag = match kept_index.nearest_one(&points[i]) {
+                        None => 1,
+                        Some((q, d2)) => {
+                            *near_q = q as u32;
+                            let near = NEAREST_FACTOR * kept_d[q];
+                            u8::from(d2 > t2 || d2 > near * near)
+                        }
+                    };
+                }
+            });
+        let rejected: Vec<u32> = flags
             .iter()
             .enumerate()
             .filter(|(_, &f)| f == 1)
             .map(|(i, _)| i as u32)
-            .collect()
+            .collect();
+        if kept.len() == sample.len() && rejected.is_empty() {
+            nearest_kept = Some(nearest);
+        }
+        rejected
     };
-    Ok(OutlierRejection {
-        applied: true,
-        k: params.k,
-        factor: params.factor,
-        median_distance: med,
-        threshold,
-        min_component,
-        rejected,
-    })
+    Ok((
+        OutlierRejection {
+            applied: true,
+            k: params.k,
+            factor: params.factor,
+            median_distance: med,
+            threshold,
+            min_component,
+            rejected,
+        },
+        nearest_kept,
+    ))
 }
 
 #[cfg(test)]

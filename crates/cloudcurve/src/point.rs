@@ -105,6 +105,25 @@ pub fn point_segment_distance<const D: usize>(
     (dist(p, &add_scaled(a, &ab, t)), t)
 }
 
+/// Squared distance from `p` to the segment `a`–`b`, and the segment parameter `t ∈ [0, 1]`
+/// of the closest point ([`point_segment_distance`] without its square root).
+#[inline]
+pub fn point_segment_distance2<const D: usize>(
+    p: &Point<D>,
+    a: &Point<D>,
+    b: &Point<D>,
+) -> (Real, Real) {
+    let ab = sub(b, a);
+    let ap = sub(p, a);
+    let len2 = dot(&ab, &ab);
+    let t = if len2 > 0.0 {
+        (dot(&ap, &ab) / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    (dist2(p, &add_scaled(a, &ab, t)), t)
+}
+
 /// Axis-aligned bounding box of a set of points.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Aabb<const D: usize> {

@@ -5,11 +5,12 @@ use crate::corners::{Corner, CornerParams};
 pub use crate::emst::components;
 use crate::error::{Error, NotCurveLike, Result};
 use crate::mls::{
-    ball_elongated_share, thin_with, ThinParams, Thinning, THICK_H_MAX_SHARE, THICK_RHO0,
+    ball_elongated_share, thinning::thin_hinted, ThinParams, Thinning, THICK_H_MAX_SHARE,
+    THICK_RHO0,
 };
 use crate::neighbours::NeighbourIndex;
 use crate::ordering::{order, OrderParams, Ordering};
-use crate::outliers::{reject_outliers, OutlierParams, OutlierRejection};
+use crate::outliers::{reject_outliers_mapped, OutlierParams, OutlierRejection};
 use crate::point::{add, dot, sub, validate_finite, Aabb, Point, Real};
 use crate::subset::Subset;
 use serde::Serialize;
@@ -757,7 +758,7 @@ pub fn validate<const D: usize>(points: &[Point<D>], params: &ReconstructParams)
     Ok(())
 }
 
-/// Stages 1–2, the cloud-wide part: the outlier step ([`reject_outliers`]), the MLS thinning
+/// Stages 1–2, the cloud-wide part: the outlier step ([`crate::outliers::reject_outliers`]), the MLS thinning
 /// of the kept points ([`thin_with`]), the refusal of a cloud with no elongated neighbourhoods,
 /// and the ordering radius ([`resolve_order_radius`]). `points` are the input points (in
 /// whatever frame the caller works in); the result is in that frame.
@@ -771,7 +772,8 @@ pub fn thin_cloud<const D: usize>(
     progress: &dyn crate::progress::Progress,
 ) -> Result<CloudResult<D>> {
     progress.start("outliers", 1);
-    let outliers = reject_outliers(points, &params.outliers, params.thin.work_points)?;
+    let (outliers, nearest_working) =
+        reject_outliers_mapped(points, &params.outliers, params.thin.work_points)?;
     progress.finish();
     let kept = outliers.kept_subset(points.len());
     if kept.len() < 3 {
@@ -788,7 +790,13 @@ pub fn thin_cloud<const D: usize>(
         gathered = kept.gather(points);
         &gathered
     };
-    let mut thinning = thin_with(cloud, &params.thin, progress)?;
+    // The outlier step's subset is the thinning's working subset when it kept every point
+    // and took its subset by the same target: its nearest subset points are then the first
+    // pass's nearest working points.
+    let hint = nearest_working
+        .as_deref()
+        .filter(|_| kept.is_all() && params.thin.work_points >= 4 * params.outliers.k);
+    let mut thinning = thin_hinted(cloud, &params.thin, progress, hint)?;
     if let Err(refusal) = check_elongated(&thinning, kept.len()) {
         // A very thick curve: once more with the second attempt's ρ₀ and h_max.
         let retry = params.thin.thick_retry
@@ -814,7 +822,7 @@ pub fn thin_cloud<const D: usize>(
         if share < 1.0 - MAX_CAPPED_SHARE {
             return Err(refusal);
         }
-        let second = thin_with(cloud, &thick, progress)?;
+        let second = thin_hinted(cloud, &thick, progress, hint)?;
         if check_elongated(&second, kept.len()).is_err() {
             return Err(refusal);
         }

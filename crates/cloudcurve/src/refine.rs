@@ -6,8 +6,8 @@
 //! curve is known; what is left is to find its centre more precisely, and that is what many
 //! points give:
 //!
-//! 1. every kept point gets its foot on the curve (on a polyline of 4,096 chords of it), as arc
-//!    length from the start;
+//! 1. every kept point gets its foot on the curve (on a polyline of it with
+//!    [`FOOT_CHORDS_PER_WINDOW`] chords per window, 64 to 4,096), as arc length from the start;
 //! 2. stations are set every quarter of a window `w` along the curve; at each, the points
 //!    whose foot lies within `w` are taken in the curve's local frame there (`x` along the
 //!    tangent, `y` across, one or two coordinates) and `y = a + b x + c x²` is fitted by
@@ -30,6 +30,9 @@ use rayon::prelude::*;
 /// A station's second fit leaves out points further across from its first fit than this many
 /// standard deviations (a uniform band reaches 1.73, Gaussian noise has 1.2 % beyond 2.5).
 pub const TRIM: Real = 2.5;
+
+/// Chords per window length of the polyline the feet are found on.
+pub const FOOT_CHORDS_PER_WINDOW: Real = 16.0;
 
 /// Stations per window length.
 pub const STATIONS_PER_WINDOW: usize = 4;
@@ -132,15 +135,27 @@ pub fn refine_stations<const D: usize>(
         return Vec::new();
     }
     // The feet need only place each point in its windows (its weight comes from its own
-    // coordinates in the station's frame), so the closest point of the table's polyline
-    // (chords of length / 4096) is foot enough, and an index over it makes it O(log n).
-    let line = crate::metrics::PolylineIndex::new(&table.points, false);
+    // coordinates in the station's frame), so the closest point of a polyline through every
+    // `stride`-th point of the table is foot enough, and an index over it makes it O(log n).
+    // Chords of about `window / FOOT_CHORDS_PER_WINDOW`: finer ones would only make a query
+    // visit more of the index (every chord within the point's distance from the curve, up to
+    // the half-thickness), coarser ones misplace a foot by their sagitta.
+    let chords = ((length / window) * FOOT_CHORDS_PER_WINDOW).clamp(64.0, 4096.0) as usize;
+    let stride = (4096 / chords).max(1);
+    let last = table.points.len() - 1;
+    let mut vertices: Vec<usize> = (0..=last).step_by(stride).collect();
+    if vertices.last() != Some(&last) {
+        vertices.push(last);
+    }
+    let coarse: Vec<Point<D>> = vertices.iter().map(|&j| table.points[j]).collect();
+    let line = crate::metrics::PolylineIndex::new(&coarse, false);
     let feet: Vec<Real> = points
         .par_iter()
         .map(|q| {
             line.closest(q).map_or(0.0, |c| {
-                let j = c.segment.min(table.lengths.len() - 2);
-                table.lengths[j] + c.t * (table.lengths[j + 1] - table.lengths[j])
+                let j = c.segment.min(vertices.len() - 2);
+                let (a, b) = (table.lengths[vertices[j]], table.lengths[vertices[j + 1]]);
+                a + c.t * (b - a)
             })
         })
         .collect();

@@ -17,6 +17,27 @@ pub fn median_in_place(values: &mut [Real]) -> Option<Real> {
     Some(*values.select_nth_unstable_by(mid, |a, b| a.total_cmp(b)).1)
 }
 
+/// [`median_in_place`] of the multiset in which each `(value, count)` stands for `count`
+/// copies of `value`: the element of rank `⌊N/2⌋`, `N` the sum of the counts, in
+/// `O(m log m)` for `m` pairs however large `N` is. `None` when `N = 0`.
+pub fn weighted_median(values: &[(Real, u32)]) -> Option<Real> {
+    let total: u64 = values.iter().map(|&(_, c)| u64::from(c)).sum();
+    if total == 0 {
+        return None;
+    }
+    let mut sorted = values.to_vec();
+    sorted.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
+    let rank = total / 2;
+    let mut below = 0u64;
+    for &(v, c) in &sorted {
+        below += u64::from(c);
+        if below > rank {
+            return Some(v);
+        }
+    }
+    None
+}
+
 /// [`median_in_place`] of a copy of `values`, or `empty` for an empty slice.
 pub fn median_or(values: &[Real], empty: Real) -> Real {
     median_in_place(&mut values.to_vec()).unwrap_or(empty)
@@ -47,6 +68,28 @@ pub fn median_mean(values: &[Real]) -> Real {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn weighted_median_is_the_median_of_the_expanded_values() {
+        let mut rng = crate::rng::Rng::new(3);
+        for case in 0..200 {
+            let m = 1 + case % 9;
+            let pairs: Vec<(Real, u32)> = (0..m)
+                .map(|_| (rng.below(5) as Real - 2.0, rng.below(4) as u32))
+                .collect();
+            let mut expanded: Vec<Real> = pairs
+                .iter()
+                .flat_map(|&(v, c)| std::iter::repeat_n(v, c as usize))
+                .collect();
+            assert_eq!(
+                weighted_median(&pairs),
+                median_in_place(&mut expanded),
+                "{pairs:?}"
+            );
+        }
+        assert_eq!(weighted_median(&[]), None);
+        assert_eq!(weighted_median(&[(1.0, 0)]), None);
+    }
 
     #[test]
     fn medians_of_odd_even_and_empty_slices() {

@@ -62,11 +62,123 @@ fn split_fields<'a>(line: &'a str, mut field: impl FnMut(usize, &'a str)) -> Res
     Ok(column)
 }
 
+/// The fields of one line, before the rules that depend on the lines around it.
+struct Fields<'a> {
+    /// The line without its comment.
+    text: &'a str,
+    /// The first six values (the rest are counted, not kept).
+    values: [Real; 6],
+    /// Fields that parse as numbers.
+    numbers: usize,
+    /// Fields in all.
+    found: usize,
+    /// The first field that is not a number: `(column, text)`.
+    not_number: Option<(usize, &'a str)>,
+    /// The first field that is a number but not finite.
+    non_finite: Option<(usize, &'a str)>,
+}
+
+/// Splits one line (without its line ending) into [`Fields`]; `Ok(None)` for a blank or
+/// comment-only line.
+fn fields_of(bytes: &[u8]) -> Result<Option<Fields<'_>>, ReadErrorKind> {
+    if bytes.contains(&0) {
+        let reason = "binary data: a NUL byte";
+        return Err(ReadErrorKind::NotText { reason });
+    }
+    let Ok(text) = std::str::from_utf8(bytes) else {
+        let reason = "invalid UTF-8";
+        return Err(ReadErrorKind::NotText { reason });
+    };
+    let text = match text.find('#') {
+        Some(at) => &text[..at],
+        None => text,
+    };
+    if text.bytes().all(|b| is_space(b) || is_separator(b)) {
+        return Ok(None);
+    }
+    let mut f = Fields {
+        text,
+        values: [0.0; 6],
+        numbers: 0,
+        found: 0,
+        not_number: None,
+        non_finite: None,
+    };
+    f.found = split_fields(text, |column, token| match token.parse::<Real>() {
+        Ok(v) => {
+            f.numbers += 1;
+            if column <= f.values.len() {
+                f.values[column - 1] = v;
+            }
+            if !v.is_finite() && f.non_finite.is_none() {
+                f.non_finite = Some((column, token));
+            }
+        }
+        Err(_) => {
+            if f.not_number.is_none() {
+                f.not_number = Some((column, token));
+            }
+        }
+    })
+    .map_err(|column| ReadErrorKind::EmptyField { column })?;
+    Ok(Some(f))
+}
+
+/// The rules for a row once the first row has fixed the column count: every field a finite
+/// number, `columns` of them.
+fn check_row(f: &Fields<'_>, columns: usize) -> Result<(), ReadErrorKind> {
+    if let Some((column, token)) = f.not_number {
+        let token = shorten(token);
+        return Err(ReadErrorKind::NotANumber { column, token });
+    }
+    if f.found != columns {
+        return Err(ReadErrorKind::InconsistentColumns {
+            expected: columns,
+            found: f.found,
+        });
+    }
+    if let Some((column, token)) = f.non_finite {
+        let token = shorten(token);
+        return Err(ReadErrorKind::NonFinite { column, token });
+    }
+    Ok(())
+}
+
+/// Appends a checked row's values.
+fn push_row(f: &Fields<'_>, columns: usize, coords: &mut Vec<Real>, normals: &mut Vec<[Real; 3]>) {
+    match columns {
+        2 => coords.extend_from_slice(&f.values[..2]),
+        _ => coords.extend_from_slice(&f.values[..3]),
+    }
+    if columns == 6 {
+        normals.push([f.values[3], f.values[4], f.values[5]]);
+    }
+}
+
+/// Bytes of input the rows after the first are read in at a time, each block parsed in
+/// parallel in [`BLOCK_PARTS`] pieces cut at line ends.
+const TEXT_BLOCK: usize = 8 << 20;
+
+/// Pieces per block per worker thread.
+const BLOCK_PARTS: usize = 4;
+
 /// Reads a text point table (see the module docs for the rules).
 pub(crate) fn read_text<R: BufRead>(
+    reader: R,
+    source_name: &str,
+    options: &ReadOptions,
+) -> Result<PointTable, ReadError> {
+    read_text_in_blocks(reader, source_name, options, Some(TEXT_BLOCK))
+}
+
+/// [`read_text`], the rows after the first read in blocks of `block` bytes and parsed in
+/// parallel, or (`None`) every line one after the other. Both give the same table, or the
+/// same error at the same line: the first line that breaks a rule.
+fn read_text_in_blocks<R: BufRead>(
     mut reader: R,
     source_name: &str,
     options: &ReadOptions,
+    block: Option<usize>,
 ) -> Result<PointTable, ReadError> {
     let err = |line: usize, kind| ReadError::at(source_name, line, kind);
     let mut buf = Vec::with_capacity(256);
@@ -78,6 +190,9 @@ pub(crate) fn read_text<R: BufRead>(
     let mut rows = 0usize;
     let mut seen_content = false;
     loop {
+        if rows > 0 && block.is_some() {
+            break;
+        }
         let status = read_line_bounded(&mut reader, &mut buf, options.max_line_bytes)
             .map_err(|e| err(line_no + 1, ReadErrorKind::Io(e)))?;
         line_no += 1;
@@ -98,101 +213,56 @@ pub(crate) fn read_text<R: BufRead>(
         if line_no == 1 {
             bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
         }
-        if bytes.contains(&0) {
-            let reason = "binary data: a NUL byte";
-            return Err(err(line_no, ReadErrorKind::NotText { reason }));
-        }
-        let Ok(text) = std::str::from_utf8(bytes) else {
-            let reason = "invalid UTF-8";
-            return Err(err(line_no, ReadErrorKind::NotText { reason }));
-        };
-        let text = match text.find('#') {
-            Some(at) => &text[..at],
-            None => text,
-        };
-        if text.bytes().all(|b| is_space(b) || is_separator(b)) {
+        let Some(f) = fields_of(bytes).map_err(|kind| err(line_no, kind))? else {
             continue;
-        }
-
-        let mut values = [0.0; 6];
-        let mut numbers = 0usize;
-        let mut not_number: Option<(usize, &str)> = None;
-        let mut non_finite: Option<(usize, &str)> = None;
-        let found = split_fields(text, |column, token| match token.parse::<Real>() {
-            Ok(v) => {
-                numbers += 1;
-                if column <= values.len() {
-                    values[column - 1] = v;
-                }
-                if !v.is_finite() && non_finite.is_none() {
-                    non_finite = Some((column, token));
-                }
-            }
-            Err(_) => {
-                if not_number.is_none() {
-                    not_number = Some((column, token));
-                }
-            }
-        })
-        .map_err(|column| err(line_no, ReadErrorKind::EmptyField { column }))?;
-
+        };
         let first_content = !seen_content;
         seen_content = true;
-        if let Some((column, token)) = not_number {
-            if first_content && numbers == 0 {
-                let mut names = Vec::with_capacity(found);
+        if let Some((column, token)) = f.not_number {
+            if first_content && f.numbers == 0 {
+                let mut names = Vec::with_capacity(f.found);
                 // Cannot fail: the same line split once already.
-                let _ = split_fields(text, |_, name| {
+                let _ = split_fields(f.text, |_, name| {
                     names.push(name.trim_matches(|c| c == '"' || c == '\'').to_owned())
                 });
                 header = Some((line_no, names));
                 continue;
             }
-            let token = shorten(token);
-            return Err(err(
-                line_no,
-                match &header {
-                    Some((header_line, _)) if rows == 0 && numbers == 0 => {
-                        ReadErrorKind::SecondHeader {
-                            header_line: *header_line,
-                            column,
-                            token,
-                        }
-                    }
-                    _ => ReadErrorKind::NotANumber { column, token },
-                },
-            ));
-        }
-        if columns == 0 {
-            if !matches!(found, 2 | 3 | 6) {
-                return Err(err(line_no, ReadErrorKind::ColumnCount { found }));
+            if let Some((header_line, _)) = &header {
+                if rows == 0 && f.numbers == 0 {
+                    let kind = ReadErrorKind::SecondHeader {
+                        header_line: *header_line,
+                        column,
+                        token: shorten(token),
+                    };
+                    return Err(err(line_no, kind));
+                }
             }
-            columns = found;
-        } else if found != columns {
-            return Err(err(
-                line_no,
-                ReadErrorKind::InconsistentColumns {
-                    expected: columns,
-                    found,
-                },
-            ));
         }
-        if let Some((column, token)) = non_finite {
-            let token = shorten(token);
-            return Err(err(line_no, ReadErrorKind::NonFinite { column, token }));
+        if columns == 0 && f.not_number.is_none() {
+            if !matches!(f.found, 2 | 3 | 6) {
+                return Err(err(line_no, ReadErrorKind::ColumnCount { found: f.found }));
+            }
+            columns = f.found;
         }
+        check_row(&f, columns).map_err(|kind| err(line_no, kind))?;
         if rows == options.max_points {
             let limit = options.max_points;
             return Err(err(line_no, ReadErrorKind::TooManyPoints { limit }));
         }
         rows += 1;
-        match columns {
-            2 => coords.extend_from_slice(&values[..2]),
-            _ => coords.extend_from_slice(&values[..3]),
-        }
-        if columns == 6 {
-            normals.push([values[3], values[4], values[5]]);
-        }
+        push_row(&f, columns, &mut coords, &mut normals);
+    }
+    if let (Some(block), true) = (block, rows > 0) {
+        let mut rest = Rows {
+            columns,
+            rows,
+            coords,
+            normals,
+        };
+        read_rows_in_blocks(&mut reader, &mut rest, line_no, options, block)
+            .map_err(|(line, kind)| err(line, kind))?;
+        (rows, coords, normals) = (rest.rows, rest.coords, rest.normals);
     }
     if rows == 0 {
         return Err(ReadError::new(source_name, ReadErrorKind::NoPoints));
@@ -204,6 +274,215 @@ pub(crate) fn read_text<R: BufRead>(
         source_name: source_name.to_owned(),
         header: header.map(|(_, names)| names),
     })
+}
+
+/// The rows read so far, once the first has fixed the column count.
+struct Rows {
+    columns: usize,
+    rows: usize,
+    coords: Vec<Real>,
+    normals: Vec<[Real; 3]>,
+}
+
+/// One piece of a block, parsed.
+struct Piece {
+    coords: Vec<Real>,
+    normals: Vec<[Real; 3]>,
+    rows: usize,
+    /// Lines in the piece (all of them when it has no error).
+    lines: usize,
+    /// The first broken rule: `(line within the piece, 0-based; rows before it; error)`.
+    error: Option<(usize, usize, ReadErrorKind)>,
+}
+
+/// Parses the whole lines of `bytes` (each ended by `\n`, the last one perhaps not) as rows
+/// of `columns` values; at most `max_rows` rows, more is [`ReadErrorKind::TooManyPoints`]
+/// (with `limit` in it).
+fn parse_piece(
+    bytes: &[u8],
+    columns: usize,
+    max_line: usize,
+    max_rows: usize,
+    limit: usize,
+) -> Piece {
+    let mut piece = Piece {
+        coords: Vec::with_capacity(bytes.len() / 8),
+        normals: Vec::new(),
+        rows: 0,
+        lines: 0,
+        error: None,
+    };
+    let fail = |piece: &mut Piece, kind| {
+        piece.error = Some((piece.lines, piece.rows, kind));
+    };
+    let mut rest = bytes;
+    while !rest.is_empty() {
+        let (line, next) = match rest.iter().position(|&b| b == b'\n') {
+            Some(at) => (&rest[..at], &rest[at + 1..]),
+            None => (rest, &rest[rest.len()..]),
+        };
+        rest = next;
+        if line.len() > max_line {
+            // (`line` is filled in by the caller.)
+            fail(
+                &mut piece,
+                ReadErrorKind::LineTooLong {
+                    line: 0,
+                    limit: max_line,
+                },
+            );
+            return piece;
+        }
+        let line = line.strip_suffix(b"\r").unwrap_or(line);
+        match fields_of(line) {
+            Err(kind) => {
+                fail(&mut piece, kind);
+                return piece;
+            }
+            Ok(None) => {}
+            Ok(Some(f)) => {
+                if let Err(kind) = check_row(&f, columns) {
+                    fail(&mut piece, kind);
+                    return piece;
+                }
+                if piece.rows == max_rows {
+                    fail(&mut piece, ReadErrorKind::TooManyPoints { limit });
+                    return piece;
+                }
+                piece.rows += 1;
+                push_row(&f, columns, &mut piece.coords, &mut piece.normals);
+            }
+        }
+        piece.lines += 1;
+    }
+    piece
+}
+
+/// Reads the rest of the input after line `line_no` in blocks of about `block` bytes cut at
+/// line ends, each parsed in parallel pieces and appended in order. Errors are
+/// `(line, kind)` of the first line that breaks a rule.
+fn read_rows_in_blocks<R: BufRead>(
+    reader: &mut R,
+    out: &mut Rows,
+    mut line_no: usize,
+    options: &ReadOptions,
+    block: usize,
+) -> Result<(), (usize, ReadErrorKind)> {
+    use rayon::prelude::*;
+    let block = block.max(1);
+    let parts = (rayon::current_num_threads() * BLOCK_PARTS).max(1);
+    let mut buf: Vec<u8> = Vec::new();
+    let mut eof = false;
+    while !eof || !buf.is_empty() {
+        // Fill to `block` bytes, then on until the buffer holds a line end (or the input
+        // ends, or the line is too long to be one).
+        let mut scanned = 0;
+        let mut last_end = None;
+        while !eof {
+            if buf.len() >= block {
+                last_end = buf[scanned..]
+                    .iter()
+                    .rposition(|&b| b == b'\n')
+                    .map(|at| scanned + at);
+                scanned = buf.len();
+                if last_end.is_some() || buf.len() > options.max_line_bytes + 1 {
+                    break;
+                }
+            }
+            let old = buf.len();
+            buf.resize(old + (block - old.min(block)).max(1 << 16), 0);
+            let got = loop {
+                match reader.read(&mut buf[old..]) {
+                    Ok(n) => break n,
+                    Err(e) if e.kind() == std::io::ErrorKind::Interrupted => continue,
+                    Err(e) => return Err((line_no + 1, ReadErrorKind::Io(e))),
+                }
+            };
+            buf.truncate(old + got);
+            eof = got == 0;
+        }
+        // The whole lines of the buffer (all of it at the end of the input).
+        let whole = if eof {
+            buf.len()
+        } else {
+            match last_end {
+                Some(at) => at + 1,
+                // A line longer than the limit, without its end yet.
+                None => {
+                    let kind = ReadErrorKind::LineTooLong {
+                        line: line_no + 1,
+                        limit: options.max_line_bytes,
+                    };
+                    return Err((line_no + 1, kind));
+                }
+            }
+        };
+        let bytes = &buf[..whole];
+        // Pieces cut after a line end.
+        let mut cuts = vec![0usize];
+        for k in 1..parts {
+            let from = (bytes.len() * k / parts).max(*cuts.last().unwrap_or(&0));
+            let cut = match bytes[from..].iter().position(|&b| b == b'\n') {
+                Some(at) => from + at + 1,
+                None => bytes.len(),
+            };
+            cuts.push(cut);
+        }
+        cuts.push(bytes.len());
+        cuts.dedup();
+        let limit = options.max_points;
+        let allowed = limit.saturating_sub(out.rows);
+        let pieces: Vec<Piece> = cuts
+            .par_windows(2)
+            .map(|w| {
+                parse_piece(
+                    &bytes[w[0]..w[1]],
+                    out.columns,
+                    options.max_line_bytes,
+                    allowed,
+                    limit,
+                )
+            })
+            .collect();
+        for (w, piece) in cuts.windows(2).zip(pieces) {
+            let allowed = limit - out.rows;
+            let before_end = match &piece.error {
+                Some((_, rows, _)) => *rows,
+                None => piece.rows,
+            };
+            if before_end > allowed || (before_end == allowed && piece.error.is_some()) {
+                // The limit is reached within this piece: where, exactly, the piece alone
+                // cannot know.
+                let again = parse_piece(
+                    &bytes[w[0]..w[1]],
+                    out.columns,
+                    options.max_line_bytes,
+                    allowed,
+                    limit,
+                );
+                if let Some((line, _, kind)) = again.error {
+                    return Err(located(line_no + 1 + line, kind));
+                }
+            }
+            if let Some((line, _, kind)) = piece.error {
+                return Err(located(line_no + 1 + line, kind));
+            }
+            out.rows += piece.rows;
+            out.coords.extend_from_slice(&piece.coords);
+            out.normals.extend_from_slice(&piece.normals);
+            line_no += piece.lines;
+        }
+        buf.drain(..whole);
+    }
+    Ok(())
+}
+
+/// `(line, kind)` with the line filled into the kinds that carry it.
+fn located(line: usize, mut kind: ReadErrorKind) -> (usize, ReadErrorKind) {
+    if let ReadErrorKind::LineTooLong { line: l, .. } = &mut kind {
+        *l = line;
+    }
+    (line, kind)
 }
 
 #[cfg(test)]
@@ -447,6 +726,95 @@ mod tests {
             e.to_string(),
             "a.xyz:3: more than 2 points, the most this reader accepts (ReadOptions::max_points; raise it with --max-points on the command line)"
         );
+    }
+
+    /// The block reader (rows after the first parsed in parallel pieces) against the
+    /// line-by-line reader, on seeded texts with every kind of broken line at random places,
+    /// point limits and line limits: the same table or the same error at the same line.
+    #[test]
+    fn blocks_read_exactly_as_lines_do() {
+        let mut rng = crate::rng::Rng::new(11);
+        let faults: [&[u8]; 10] = [
+            b"1 x 3",
+            b"1 2",
+            b"1 2 3 4",
+            b"1,,3",
+            b"1 inf 3",
+            b"1 2\x00 3",
+            b"\xff 2 3",
+            b"7 8 9 # note",
+            b"   # comment",
+            b"1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20",
+        ];
+        let mut outcomes = std::collections::BTreeMap::<String, usize>::new();
+        for case in 0..400 {
+            let columns = [2, 3, 6][case % 3];
+            let mut text: Vec<u8> = Vec::new();
+            if case % 5 == 0 {
+                text.extend_from_slice(b"x y z\n");
+            }
+            let lines = 1 + rng.below(60);
+            for _ in 0..lines {
+                match rng.below(40) {
+                    0 => text.extend_from_slice(faults[rng.below(faults.len())]),
+                    1 => {}
+                    _ => {
+                        for c in 0..columns {
+                            if c > 0 {
+                                text.push(if case % 2 == 0 { b' ' } else { b',' });
+                            }
+                            let v = rng.uniform() * 100.0 - 50.0;
+                            text.extend_from_slice(format!("{v}").as_bytes());
+                        }
+                    }
+                }
+                text.extend_from_slice(if rng.below(4) == 0 { b"\r\n" } else { b"\n" });
+            }
+            if rng.below(2) == 0 {
+                text.pop();
+            }
+            let options = ReadOptions::default()
+                .with_max_points([usize::MAX, 5, 20][rng.below(3)])
+                .with_max_line_bytes([1 << 20, 40, 60][rng.below(3)]);
+            let render = |r: Result<PointTable, ReadError>| match r {
+                Ok(t) => format!(
+                    "{:?} {:?} {:?} {}",
+                    t.coords, t.normals, t.header, t.dimension
+                ),
+                Err(e) => format!("error {e} at {:?}", e.line),
+            };
+            let want = render(read_text_in_blocks(
+                Cursor::new(&text),
+                "c.xyz",
+                &options,
+                None,
+            ));
+            for block in [1, 7, 64, 1 << 20] {
+                let got = render(read_text_in_blocks(
+                    Cursor::new(&text),
+                    "c.xyz",
+                    &options,
+                    Some(block),
+                ));
+                assert_eq!(got, want, "case {case}, block {block}");
+            }
+            let kind = [
+                "more than",
+                "not a number",
+                "longer than",
+                "not a text",
+                "empty",
+                "like the first row",
+                "finite",
+                "error",
+            ]
+            .into_iter()
+            .find(|k| want.contains(k))
+            .unwrap_or("table");
+            *outcomes.entry(kind.to_string()).or_default() += 1;
+        }
+        // Every outcome is exercised, most of them past the first row.
+        assert_eq!(outcomes.len(), 9, "{outcomes:?}");
     }
 
     #[test]

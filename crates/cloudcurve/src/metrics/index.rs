@@ -3,11 +3,14 @@
 
 use rayon::prelude::*;
 
-use crate::point::{point_segment_distance, Point, Real};
+use crate::point::{point_segment_distance2, Point, Real};
 
 /// Segments per leaf.
 const LEAF_SIZE: usize = 8;
 const NO_CHILD: u32 = u32::MAX;
+/// Entries of a query's stack: at most the depth of the tree plus one (see
+/// [`PolylineIndex::closest`]).
+const STACK: usize = 66;
 
 #[derive(Debug, Clone)]
 struct Node<const D: usize> {
@@ -48,6 +51,9 @@ pub struct Closest {
 pub struct PolylineIndex<const D: usize> {
     segments: Vec<[Point<D>; 2]>,
     order: Vec<u32>,
+    /// `segments` in the tree's order (`leaf_segments[k] = segments[order[k]]`), so that a
+    /// leaf reads its segments as one run of memory.
+    leaf_segments: Vec<[Point<D>; 2]>,
     nodes: Vec<Node<D>>,
 }
 
@@ -86,9 +92,11 @@ impl<const D: usize> PolylineIndex<D> {
         if !segments.is_empty() {
             build(&segments, &mids, &mut order, 0, &mut nodes);
         }
+        let leaf_segments = order.iter().map(|&i| segments[i as usize]).collect();
         PolylineIndex {
             segments,
             order,
+            leaf_segments,
             nodes,
         }
     }
@@ -108,31 +116,30 @@ impl<const D: usize> PolylineIndex<D> {
         if self.nodes.is_empty() {
             return None;
         }
-        let mut best = Closest {
-            distance: Real::INFINITY,
-            segment: usize::MAX,
-            t: 0.0,
-        };
-        let mut best2 = Real::INFINITY;
-        let mut stack: Vec<(u32, Real)> = Vec::with_capacity(64);
-        stack.push((0, box_distance2(&self.nodes[0].lo, &self.nodes[0].hi, p)));
-        while let Some((ni, bd2)) = stack.pop() {
-            if bd2 > best2 {
+        // (segment, t, squared distance); squared distances compare as the distances do.
+        let mut best = (usize::MAX, 0.0, Real::INFINITY);
+        // Depth-first, nearer child first: the stack never holds more than the tree's depth
+        // plus one entries, and a median split of at most 2³² segments is at most 32 deep.
+        let mut stack = [(0u32, 0.0); STACK];
+        let mut top = 1;
+        stack[0] = (0, box_distance2(&self.nodes[0].lo, &self.nodes[0].hi, p));
+        while top > 0 {
+            top -= 1;
+            let (ni, bd2) = stack[top];
+            if bd2 > best.2 {
                 continue;
             }
             let node = &self.nodes[ni as usize];
             if node.left == NO_CHILD {
-                for &si in &self.order[node.start as usize..node.end as usize] {
-                    let s = &self.segments[si as usize];
-                    let (d, t) = point_segment_distance(p, &s[0], &s[1]);
+                let (start, end) = (node.start as usize, node.end as usize);
+                for (s, &si) in self.leaf_segments[start..end]
+                    .iter()
+                    .zip(&self.order[start..end])
+                {
+                    let (d2, t) = point_segment_distance2(p, &s[0], &s[1]);
                     let si = si as usize;
-                    if d < best.distance || (d == best.distance && si < best.segment) {
-                        best = Closest {
-                            distance: d,
-                            segment: si,
-                            t,
-                        };
-                        best2 = d * d;
+                    if d2 < best.2 || (d2 == best.2 && si < best.0) {
+                        best = (si, t, d2);
                     }
                 }
                 continue;
@@ -144,15 +151,20 @@ impl<const D: usize> PolylineIndex<D> {
             let dl = box_distance2(&l.lo, &l.hi, p);
             let dr = box_distance2(&r.lo, &r.hi, p);
             // Push the farther child first so the nearer one is searched first.
-            if dl <= dr {
-                stack.push((node.right, dr));
-                stack.push((node.left, dl));
+            let (near, far) = if dl <= dr {
+                ((node.left, dl), (node.right, dr))
             } else {
-                stack.push((node.left, dl));
-                stack.push((node.right, dr));
-            }
+                ((node.right, dr), (node.left, dl))
+            };
+            stack[top] = far;
+            stack[top + 1] = near;
+            top += 2;
         }
-        Some(best)
+        Some(Closest {
+            distance: best.2.sqrt(),
+            segment: best.0,
+            t: best.1,
+        })
     }
 
     /// Distance from `p` to the polyline; `+∞` when the polyline is empty.

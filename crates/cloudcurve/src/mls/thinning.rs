@@ -500,6 +500,20 @@ pub fn thin_with<const D: usize>(
     params: &ThinParams,
     progress: &dyn crate::progress::Progress,
 ) -> Result<Thinning<D>> {
+    thin_hinted(points, params, progress, None)
+}
+
+/// [`thin_with`], given for every point outside the working subset its nearest working point
+/// (`u32::MAX` for the working points themselves), as the outlier step found it on the same
+/// subset ([`crate::outliers`]): the first pass, whose working points have not moved yet,
+/// takes it instead of looking it up again. A hint that does not fit the working subset is
+/// ignored.
+pub(crate) fn thin_hinted<const D: usize>(
+    points: &[Point<D>],
+    params: &ThinParams,
+    progress: &dyn crate::progress::Progress,
+    first_nearest: Option<&[u32]>,
+) -> Result<Thinning<D>> {
     params.validate()?;
     let n = points.len();
     if n < 2 {
@@ -513,6 +527,17 @@ pub fn thin_with<const D: usize>(
     let setup = Setup::new(points, params);
     progress.finish();
     let setup = setup?;
+    let first_nearest = first_nearest.filter(|hint| {
+        hint.len() == n
+            && !setup.work_of.is_empty()
+            && hint.iter().zip(&setup.work_of).all(|(&near, &w)| {
+                if w == u32::MAX {
+                    (near as usize) < setup.work.len()
+                } else {
+                    near == u32::MAX
+                }
+            })
+    });
     let mut state = PassState {
         current: points.to_vec(),
         tangents: vec![[0.0; D]; n],
@@ -523,19 +548,17 @@ pub fn thin_with<const D: usize>(
     let mut half_thickness = 0.0;
     let pool = ScratchPool::new(setup.work.len());
     for pass in 1..=params.max_passes {
-        let steps = pass_steps(&setup, &state, params, &pool, pass, progress)?;
+        let hint = first_nearest.filter(|_| pass == 1);
+        let steps = pass_steps(&setup, &state, params, &pool, pass, hint, progress)?;
         progress.finish();
-        let errors: Vec<Real> = (0..steps.len())
-            .map(|i| steps.get(i).0.map_or(0.0, |(_, st)| st.error))
-            .collect();
-        let median_error = median_or(&errors, 0.0);
+        let median_error = steps.median_over_points(|st| st.0.as_ref().map_or(0.0, |s| s.error));
         if pass == 1 {
             half_thickness = 2.0 * median_error;
             if params.tolerance.is_none() {
                 resolved.tolerance = 0.1 * median_error;
             }
         }
-        let report = state.apply(pass, &steps, &errors, median_error, resolved.tolerance);
+        let report = state.apply(pass, &steps, median_error, resolved.tolerance);
         passes.push(report);
         if report.moved == 0 {
             break;
@@ -559,9 +582,17 @@ struct Setup {
     /// The working subset: every point when the cloud is small, else an order-independent
     /// subsample of about `work_points` that carries the EMST and the neighbourhoods.
     work: Subset,
-    /// For each point, its index in the working subset (`u32::MAX` for the others); empty
-    /// when every point works.
+    /// For each point, its place among the working points as the passes hold them (`u32::MAX`
+    /// for the others); empty when every point works.
     work_of: Vec<u32>,
+    /// The working points as the passes hold them, when a subset works: place `s` is member
+    /// `layout[s]` of `work`. They lie in Morton order (along a space-filling curve), so
+    /// that the points of a neighbourhood lie near each other in memory: the EMST walks and
+    /// regressions over a subset taken at random in the input's order missed the cache at
+    /// every neighbour. Empty when every point works (the input's order is kept).
+    layout: Vec<u32>,
+    /// The inverse of `layout`: the place of each member of `work`.
+    place: Vec<u32>,
     resolved: ResolvedThinParams,
     search: RadiusSearch,
     spacing: Real,
@@ -572,18 +603,21 @@ impl Setup {
         let n = points.len();
         let bbox = Aabb::of(points).expect("non-empty");
         let diagonal = bbox.diagonal();
-        let index = NeighbourIndex::new(points)?;
-        let spacing = median_kth_neighbour_distance(&index, points, 1, 20_000);
-        drop(index);
+        let spacing = crate::neighbours::median_nearest_distance(points, 20_000);
         let work = working_subset(points, params.work_points);
-        let work_of: Vec<u32> = if work.is_all() {
-            Vec::new()
+        let (work_of, layout, place) = if work.is_all() {
+            (Vec::new(), Vec::new(), Vec::new())
         } else {
+            let layout = morton_layout(&work.gather(points), &bbox);
+            let mut place = vec![0u32; layout.len()];
+            for (s, &k) in layout.iter().enumerate() {
+                place[k as usize] = s as u32;
+            }
             let mut w = vec![u32::MAX; n];
             for (k, i) in work.iter().enumerate() {
-                w[i] = k as u32;
+                w[i] = place[k];
             }
-            w
+            (w, layout, place)
         };
         let h_max = params.h_max.unwrap_or(0.2 * diagonal);
         let h0 = match params.h0 {
@@ -624,11 +658,65 @@ impl Setup {
         Ok(Setup {
             work,
             work_of,
+            layout,
+            place,
             resolved,
             search,
             spacing,
         })
     }
+}
+
+impl Setup {
+    /// The point at place `s` among the working points.
+    fn parent(&self, s: usize) -> usize {
+        match self.layout.get(s) {
+            Some(&k) => self.work.parent(k as usize),
+            None => self.work.parent(s),
+        }
+    }
+}
+
+/// The order of `points` along a Morton (Z-order) curve over `bbox`: indices into `points`,
+/// ties (points in one cell of the 2²¹-per-axis grid, or repeated) by their coordinates
+/// and then their index, so the order depends on the positions only.
+fn morton_layout<const D: usize>(points: &[Point<D>], bbox: &Aabb<D>) -> Vec<u32> {
+    let bits = (63 / D.max(1)).min(21) as u32;
+    let cells = (1u64 << bits) as Real;
+    let key = |p: &Point<D>| -> u64 {
+        let mut code = 0u64;
+        let q: [u64; D] = std::array::from_fn(|a| {
+            let extent = bbox.max[a] - bbox.min[a];
+            let t = if extent > 0.0 {
+                (p[a] - bbox.min[a]) / extent
+            } else {
+                0.0
+            };
+            ((t * cells) as u64).min((1u64 << bits) - 1)
+        });
+        for b in (0..bits).rev() {
+            for qa in &q {
+                code = (code << 1) | ((qa >> b) & 1);
+            }
+        }
+        code
+    };
+    let mut keyed: Vec<(u64, u32)> = points
+        .iter()
+        .enumerate()
+        .map(|(i, p)| (key(p), i as u32))
+        .collect();
+    keyed.sort_unstable_by(|a, b| {
+        a.0.cmp(&b.0).then_with(|| {
+            let (pa, pb) = (&points[a.1 as usize], &points[b.1 as usize]);
+            (0..D)
+                .map(|d| pa[d].total_cmp(&pb[d]))
+                .find(|o| o.is_ne())
+                .unwrap_or(std::cmp::Ordering::Equal)
+                .then(a.1.cmp(&b.1))
+        })
+    });
+    keyed.into_iter().map(|(_, i)| i).collect()
 }
 
 /// The cloud between passes: positions, and the last pass's tangents and radii.
@@ -649,14 +737,11 @@ struct PassSteps<const D: usize> {
     work: Vec<PointStep<D>>,
     /// `(working point, moved position)` of every point; `None` when every point works.
     mapped: Option<Vec<(u32, Point<D>)>>,
+    /// How many points take each working point's step (1 each when every point works).
+    counts: Vec<u32>,
 }
 
 impl<const D: usize> PassSteps<D> {
-    /// Number of points.
-    fn len(&self) -> usize {
-        self.mapped.as_ref().map_or(self.work.len(), Vec::len)
-    }
-
     /// Point `i`'s step (with its own moved position), radius outcome and neighbourhood size.
     fn get(&self, i: usize) -> (Option<(Point<D>, &Step<D>)>, &RadiusOutcome, usize) {
         let (k, moved) = match &self.mapped {
@@ -667,19 +752,52 @@ impl<const D: usize> PassSteps<D> {
         let step = step.as_ref().map(|st| (moved.unwrap_or(st.moved), st));
         (step, out, *count)
     }
+
+    /// The steps, with how many points take each working point's step.
+    fn new(work: Vec<PointStep<D>>, mapped: Option<Vec<(u32, Point<D>)>>) -> Self {
+        let mut counts = vec![0u32; work.len()];
+        match &mapped {
+            None => counts.fill(1),
+            Some(m) => {
+                for &(k, _) in m {
+                    counts[k as usize] += 1;
+                }
+            }
+        }
+        PassSteps {
+            work,
+            mapped,
+            counts,
+        }
+    }
+
+    /// The median over every point of a quantity of its working point's step (the upper
+    /// median, as [`median_or`] of the per-point values, 0 for no points): a median weighted
+    /// by how many points take each step, over the working points only.
+    fn median_over_points(&self, value: impl Fn(&PointStep<D>) -> Real) -> Real {
+        let pairs: Vec<(Real, u32)> = self
+            .work
+            .iter()
+            .zip(&self.counts)
+            .map(|(st, &c)| (value(st), c))
+            .collect();
+        crate::stats::weighted_median(&pairs).unwrap_or(0.0)
+    }
 }
 
 /// One pass's MLS steps for every point, all from the positions of the previous pass
 /// (Jacobi): the working points by Algorithm 2 over neighbourhoods collected by Algorithm 1
 /// on one EMST (or kd-tree) of the working points; every other point projected onto the local
-/// quadratic of its nearest working point. Reported to `progress` as two stages: the EMST of
-/// pass `pass`, then its points (finished by the caller).
+/// quadratic of its nearest working point (from `nearest` when the caller knows it, else
+/// looked up). Reported to `progress` as two stages: the EMST of pass `pass`, then its points
+/// (finished by the caller).
 fn pass_steps<const D: usize>(
     setup: &Setup,
     state: &PassState<D>,
     params: &ThinParams,
     pool: &ScratchPool,
     pass: usize,
+    nearest: Option<&[u32]>,
     progress: &dyn crate::progress::Progress,
 ) -> Result<PassSteps<D>> {
     use crate::progress::PROGRESS_CHUNK;
@@ -690,7 +808,9 @@ fn pass_steps<const D: usize>(
     let wpos: Vec<Point<D>> = if full {
         state.current.clone()
     } else {
-        work.gather(&state.current)
+        (0..work.len())
+            .map(|s| state.current[setup.parent(s)])
+            .collect()
     };
     let seeds = if full {
         None
@@ -722,7 +842,7 @@ fn pass_steps<const D: usize>(
     let work_steps: Vec<PointStep<D>> = (0..wp.len())
         .into_par_iter()
         .map(|k| {
-            let i = work.parent(k);
+            let i = setup.parent(k);
             if full && k % PROGRESS_CHUNK == PROGRESS_CHUNK - 1 {
                 progress.advance(PROGRESS_CHUNK as u64);
             }
@@ -742,9 +862,10 @@ fn pass_steps<const D: usize>(
                 if i % PROGRESS_CHUNK == PROGRESS_CHUNK - 1 {
                     progress.advance(PROGRESS_CHUNK as u64);
                 }
-                let k = match setup.work_of[i] {
-                    u32::MAX => index.nearest_one(&cur[i]).map_or(0, |x| x.0),
-                    k => k as usize,
+                let k = match (setup.work_of[i], nearest) {
+                    (u32::MAX, Some(near)) => setup.place[near[i] as usize] as usize,
+                    (u32::MAX, None) => index.nearest_one(&cur[i]).map_or(0, |x| x.0),
+                    (k, _) => k as usize,
                 };
                 let moved = match &work_steps[k].0 {
                     Some(st) => st.model.project(&cur[i]),
@@ -754,10 +875,7 @@ fn pass_steps<const D: usize>(
             })
             .collect()
     });
-    Ok(PassSteps {
-        work: work_steps,
-        mapped,
-    })
+    Ok(PassSteps::new(work_steps, mapped))
 }
 
 impl<const D: usize> PassState<D> {
@@ -767,44 +885,46 @@ impl<const D: usize> PassState<D> {
         &mut self,
         pass: usize,
         steps: &PassSteps<D>,
-        errors: &[Real],
         median_error: Real,
         tol: Real,
     ) -> PassReport {
-        let mut moved = 0;
-        let mut capped = 0;
         // In place: every step was computed from the previous positions (Jacobi) and holds
         // its moved position.
-        for i in 0..steps.len() {
-            let (step, out, _) = steps.get(i);
-            capped += out.capped as usize;
-            self.radii[i] = out.h;
-            if let Some((to, st)) = step {
-                self.tangents[i] = st.tangent;
-                if st.error > tol {
-                    self.current[i] = to;
-                    moved += 1;
+        let (moved, capped) = self
+            .current
+            .par_iter_mut()
+            .zip(self.tangents.par_iter_mut())
+            .zip(self.radii.par_iter_mut())
+            .enumerate()
+            .map(|(i, ((current, tangent), radius))| {
+                let (step, out, _) = steps.get(i);
+                *radius = out.h;
+                let mut moved = 0usize;
+                if let Some((to, st)) = step {
+                    *tangent = st.tangent;
+                    if st.error > tol {
+                        *current = to;
+                        moved = 1;
+                    }
                 }
-            }
-        }
+                (moved, usize::from(out.capped))
+            })
+            .reduce(|| (0, 0), |a, b| (a.0 + b.0, a.1 + b.1));
+        let max_error = steps
+            .work
+            .iter()
+            .zip(&steps.counts)
+            .filter(|(_, &c)| c > 0)
+            .map(|(st, _)| st.0.as_ref().map_or(0.0, |s| s.error))
+            .fold(0.0, Real::max);
         PassReport {
             pass,
             moved,
             median_error,
-            max_error: errors.iter().copied().fold(0.0, Real::max),
-            median_radius: median_or(
-                &(0..steps.len())
-                    .map(|i| steps.get(i).1.h)
-                    .collect::<Vec<_>>(),
-                0.0,
-            ),
+            max_error,
+            median_radius: steps.median_over_points(|st| st.1.h),
             capped,
-            median_neighbours: median_or(
-                &(0..steps.len())
-                    .map(|i| steps.get(i).2 as Real)
-                    .collect::<Vec<_>>(),
-                0.0,
-            ) as usize,
+            median_neighbours: steps.median_over_points(|st| st.2 as Real) as usize,
         }
     }
 }
