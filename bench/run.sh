@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Reproduces every figure of BENCHMARKS.md: the per-stage harness (cloudcurve-bench) and the
-# side-by-side comparison with other tools (bench/compare.py), in one run on one machine.
+# Reproduces the harness figures of BENCHMARKS.md: the per-stage harness (cloudcurve-bench),
+# the side-by-side comparisons (bench/compare.py, bench/speed_ratio.py) and the profile, in one
+# run on one machine (the other sections give their own commands).
 #
 #   bench/run.sh                      # everything (long: 10^6 points in 2D and 3D)
 #   SIZES=10000,100000 bench/run.sh   # per-stage sizes
@@ -53,21 +54,20 @@ if [[ -z "${SKIP_COMPARE:-}" ]]; then
   "$VENV/bin/python" bench/compare.py --cloudcurve target/release/cloudcurve \
     --sizes "$COMPARE_SIZES" --cap "$CAP_S" --cloudcurve-cap "$TIMEOUT_S" \
     --out "$OUT/compare.json" --markdown "$OUT/compare.md"
+  # The image-thinning baseline that is not told the thickness, file in -> curve out.
+  "$VENV/bin/python" bench/speed_ratio.py --cloudcurve target/release/cloudcurve \
+    --points "${SPEED_N:-1000000}" --repeats 3 --markdown "$OUT/speed-ratio.md"
 fi
 
 if [[ -n "${PROFILE:-}" ]]; then
   N=${PROFILE_N:-1000000}
   W=target/bench-profile
   mkdir -p "$W"
-  target/release/cloudcurve generate spiral -n "$N" --seed 1 -o "$W/spiral.xyz" --truth "$W/truth.xyz"
-  perf record -g -o "$W/perf.data" -- target/release/cloudcurve reconstruct "$W/spiral.xyz" \
-    -o "$W/out.json" -q --timings
-  perf report -i "$W/perf.data" --no-children --stdio --percent-limit 0.5 2>/dev/null \
-    | head -400 > "$OUT/perf-spiral-$N.txt"
-  # Frame-pointer stacks stop at the first frame of the optimised code; DWARF unwinding gives
-  # the callers, from which bench/perf_summary.py folds the shares by stage and by work.
+  target/release/cloudcurve generate spiral -n "$N" --seed 7 -o "$W/spiral.xyz"
+  # DWARF unwinding (frame-pointer stacks stop at the first optimised frame); each sample is
+  # counted for the first part of the pipeline on its stack (bench/perf_fold.py).
   perf record -F 499 --call-graph dwarf,16384 -o "$W/perf-dwarf.data" -- \
-    target/release/cloudcurve reconstruct "$W/spiral.xyz" -o "$W/out.json" -q --timings
-  perf script -i "$W/perf-dwarf.data" 2>/dev/null | python3 bench/perf_summary.py \
+    target/release/cloudcurve reconstruct "$W/spiral.xyz" -o "$W/out.json" -q
+  perf script -i "$W/perf-dwarf.data" 2>/dev/null | python3 bench/perf_fold.py \
     > "$OUT/perf-spiral-$N-summary.txt"
 fi

@@ -114,11 +114,11 @@ const SWEEP_BUDGET: usize = 4096;
 
 /// [`median_kth_neighbour_distance`] for `k = 1` (the spacing), over the same subsample of
 /// at most `max_queries` points, without indexing the whole cloud: the points bucketed into
-/// slabs across their widest axis (a counting sort, about [`SLAB_POINTS`] a slab), each
+/// slabs across their widest axis (a counting sort, about 4 points a slab), each
 /// query's nearest other point found by scanning slabs outwards from its own until the gap
 /// along that axis exceeds the nearest distance so far. Exact, like the kd-tree query; the
 /// buckets cost a small share of building the tree over 10⁶ points (0.24 s), and the queries
-/// are few. When a query would look at more than [`SWEEP_BUDGET`] points (a cloud crowded in
+/// are few. When a query would look at more than 4,096 points (a cloud crowded in
 /// one slab across that axis) the kd-tree answers instead.
 pub fn median_nearest_distance<const D: usize>(points: &[Point<D>], max_queries: usize) -> Real {
     use rayon::prelude::*;
@@ -129,7 +129,13 @@ pub fn median_nearest_distance<const D: usize>(points: &[Point<D>], max_queries:
     let Some(bbox) = crate::point::Aabb::of(points) else {
         return 0.0;
     };
-    let axis = crate::emst::widest_axis(&bbox.min, &bbox.max);
+    let axis = (0..D)
+        .max_by(|&a, &b| {
+            (bbox.max[a] - bbox.min[a])
+                .total_cmp(&(bbox.max[b] - bbox.min[b]))
+                .then(b.cmp(&a))
+        })
+        .unwrap_or(0);
     let (lo, extent) = (bbox.min[axis], bbox.max[axis] - bbox.min[axis]);
     if extent.is_nan() || extent <= 0.0 {
         // Every point in one place.

@@ -759,7 +759,7 @@ pub fn validate<const D: usize>(points: &[Point<D>], params: &ReconstructParams)
 }
 
 /// Stages 1–2, the cloud-wide part: the outlier step ([`crate::outliers::reject_outliers`]), the MLS thinning
-/// of the kept points ([`thin_with`]), the refusal of a cloud with no elongated neighbourhoods,
+/// of the kept points ([`crate::mls::thin_with`]), the refusal of a cloud with no elongated neighbourhoods,
 /// and the ordering radius ([`resolve_order_radius`]). `points` are the input points (in
 /// whatever frame the caller works in); the result is in that frame.
 ///

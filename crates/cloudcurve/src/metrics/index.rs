@@ -41,7 +41,7 @@ pub struct Closest {
 /// along the widest axis of the midpoints' box, down to leaves of 8; every node keeps the box
 /// of its segments' end points. A query walks the tree nearer child first and skips a node
 /// whose box is further than the best distance so far, so the answer is exact (the minimum of
-/// [`point_segment_distance`] over all segments), not an approximation on a densified
+/// [`crate::point::point_segment_distance`] over all segments), not an approximation on a densified
 /// polyline. Build O(n log n); a query is O(log n) on curve-like polylines. Where two
 /// segments are equally close, the lower index wins, so results are deterministic.
 ///
