@@ -928,3 +928,84 @@ impl<const D: usize> PassState<D> {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::generate::{curve2, tube3, GenerateParams, Shape2, Shape3};
+    use crate::progress::NoProgress;
+    use crate::rng::Rng;
+
+    fn cloud2(n: usize) -> Vec<Point<2>> {
+        let p = GenerateParams::default().with_points(n).with_seed(5);
+        curve2(Shape2::Sine, &p).unwrap().points
+    }
+
+    /// Above `work_points` the result is the same, bit for bit, whatever the order of the
+    /// points: the working subset is chosen by a hash of the coordinates and laid out in
+    /// Morton order, so a shuffled cloud has the same working points in the same places.
+    #[test]
+    fn a_shuffled_cloud_above_the_working_size_thins_to_the_same_bits() {
+        let pts = cloud2(25_000);
+        let mut order: Vec<usize> = (0..pts.len()).collect();
+        Rng::new(17).shuffle(&mut order);
+        let shuffled: Vec<Point<2>> = order.iter().map(|&i| pts[i]).collect();
+        let params = ThinParams::default();
+        let a = thin(&pts, &params).unwrap();
+        let b = thin(&shuffled, &params).unwrap();
+        assert!(!a.work.is_all(), "the cloud must be above work_points");
+        for (k, &i) in order.iter().enumerate() {
+            assert_eq!(a.points[i], b.points[k], "point {i}");
+            assert_eq!(a.radii[i], b.radii[k], "radius of {i}");
+        }
+        assert_eq!(a.passes, b.passes);
+    }
+
+    /// The first pass given the outlier step's nearest subset points gives what it gives
+    /// when it looks them up itself; a hint that does not fit the subset is ignored.
+    #[test]
+    fn the_outlier_steps_nearest_points_change_nothing() {
+        let p = GenerateParams::default().with_points(30_000).with_seed(2);
+        let pts = tube3(Shape3::Helix, &p).unwrap().points;
+        let params = ThinParams::default();
+        let (rejection, hint) = crate::outliers::reject_outliers_mapped(
+            &pts,
+            &crate::outliers::OutlierParams::default(),
+            params.work_points,
+        )
+        .unwrap();
+        assert!(rejection.rejected.is_empty());
+        let hint = hint.expect("the outlier step kept its whole subset");
+        let plain = thin(&pts, &params).unwrap();
+        let hinted = thin_hinted(&pts, &params, &NoProgress, Some(&hint)).unwrap();
+        assert_eq!(plain.points, hinted.points);
+        assert_eq!(plain.passes, hinted.passes);
+        let wrong = vec![0u32; pts.len()];
+        let ignored = thin_hinted(&pts, &params, &NoProgress, Some(&wrong)).unwrap();
+        assert_eq!(plain.points, ignored.points);
+    }
+
+    #[test]
+    fn morton_layout_is_a_permutation_that_keeps_neighbours_together() {
+        let pts = cloud2(5_000);
+        let bbox = Aabb::of(&pts).unwrap();
+        let layout = morton_layout(&pts, &bbox);
+        let mut seen = layout.clone();
+        seen.sort_unstable();
+        assert_eq!(seen, (0..pts.len() as u32).collect::<Vec<_>>());
+        // Consecutive points along the layout are far closer than consecutive input points.
+        let step = |ix: &mut dyn Iterator<Item = usize>| {
+            let v: Vec<usize> = ix.collect();
+            v.windows(2)
+                .map(|w| crate::point::dist(&pts[w[0]], &pts[w[1]]))
+                .sum::<Real>()
+        };
+        let along = step(&mut layout.iter().map(|&i| i as usize));
+        let input = step(&mut (0..pts.len()));
+        assert!(along * 10.0 < input, "{along} vs {input}");
+        // Repeated points and a flat box keep a deterministic order.
+        let same = vec![[1.0, 2.0]; 4];
+        let flat = Aabb::of(&same).unwrap();
+        assert_eq!(morton_layout(&same, &flat), vec![0, 1, 2, 3]);
+    }
+}
