@@ -81,8 +81,19 @@ impl<const D: usize> NeighbourIndex<D> {
     }
 }
 
-/// Median over (a deterministic subsample of at most `max_queries`) points of the distance to
-/// their `k`-th nearest *other* point. Used for the automatic defaults (docs/METHOD.md §3.1).
+/// The points the medians below are taken over: about `max_queries` of them chosen by a hash
+/// of their coordinates ([`crate::subset::hash_sample`], so the choice does not depend on the
+/// order of the points), or all of them when there are not more.
+fn query_points<const D: usize>(points: &[Point<D>], max_queries: usize) -> Vec<u32> {
+    match crate::subset::hash_sample(points, max_queries.max(1)) {
+        Some(chosen) if !chosen.is_empty() => chosen,
+        _ => (0..points.len() as u32).collect(),
+    }
+}
+
+/// Median over (a deterministic, order-independent subsample of about `max_queries`) points
+/// of the distance to their `k`-th nearest *other* point. Used for the automatic defaults
+/// (docs/METHOD.md §3.1).
 pub fn median_kth_neighbour_distance<const D: usize>(
     index: &NeighbourIndex<D>,
     points: &[Point<D>],
@@ -93,11 +104,10 @@ pub fn median_kth_neighbour_distance<const D: usize>(
     if points.len() < 2 {
         return 0.0;
     }
-    let stride = points.len().div_ceil(max_queries.max(1)).max(1);
-    let mut d: Vec<Real> = (0..points.len())
+    let mut d: Vec<Real> = query_points(points, max_queries)
         .into_par_iter()
-        .step_by(stride)
         .map(|i| {
+            let i = i as usize;
             let nn = index.nearest(&points[i], k + 1);
             nn.last().map(|x| x.1.sqrt()).unwrap_or(0.0)
         })
@@ -113,7 +123,7 @@ pub fn median_kth_neighbour_distance<const D: usize>(
 const SWEEP_BUDGET: usize = 4096;
 
 /// [`median_kth_neighbour_distance`] for `k = 1` (the spacing), over the same subsample of
-/// at most `max_queries` points, without indexing the whole cloud: the points bucketed into
+/// about `max_queries` points, without indexing the whole cloud: the points bucketed into
 /// slabs across their widest axis (a counting sort, about 4 points a slab), each
 /// query's nearest other point found by scanning slabs outwards from its own until the gap
 /// along that axis exceeds the nearest distance so far. Exact, like the kd-tree query; the
@@ -162,7 +172,6 @@ pub fn median_nearest_distance<const D: usize>(points: &[Point<D>], max_queries:
     }
     drop(fill);
     let slab = |b: usize| &bucketed[starts[b] as usize..starts[b + 1] as usize];
-    let stride = n.div_ceil(max_queries.max(1)).max(1);
     let nearest = |i: usize| -> Option<Real> {
         let q = &points[i];
         let x = q[axis];
@@ -207,10 +216,9 @@ pub fn median_nearest_distance<const D: usize>(points: &[Point<D>], max_queries:
         }
         Some(best.sqrt())
     };
-    let swept: Option<Vec<Real>> = (0..n)
+    let swept: Option<Vec<Real>> = query_points(points, max_queries)
         .into_par_iter()
-        .step_by(stride)
-        .map(nearest)
+        .map(|i| nearest(i as usize))
         .collect();
     match swept {
         Some(mut d) => {

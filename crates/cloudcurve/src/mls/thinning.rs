@@ -959,6 +959,8 @@ mod tests {
             assert_eq!(a.radii[i], b.radii[k], "radius of {i}");
         }
         assert_eq!(a.passes, b.passes);
+        // The spacing's query points are a hash sample too.
+        assert_eq!(a.spacing, b.spacing);
     }
 
     /// The first pass given the outlier step's nearest subset points gives what it gives
