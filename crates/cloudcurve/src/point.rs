@@ -94,15 +94,8 @@ pub fn point_segment_distance<const D: usize>(
     a: &Point<D>,
     b: &Point<D>,
 ) -> (Real, Real) {
-    let ab = sub(b, a);
-    let ap = sub(p, a);
-    let len2 = dot(&ab, &ab);
-    let t = if len2 > 0.0 {
-        (dot(&ap, &ab) / len2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    (dist(p, &add_scaled(a, &ab, t)), t)
+    let (d2, t) = point_segment_distance2(p, a, b);
+    (d2.sqrt(), t)
 }
 
 /// Squared distance from `p` to the segment `a`–`b`, and the segment parameter `t ∈ [0, 1]`
